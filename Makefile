@@ -1,0 +1,92 @@
+# lumina: a CPU rasterizer with the OpenGL fixed-function lighting equation.
+#   make            build ./lumina
+#   make run        render every scene in scenes/ into out/
+#   make test       build and run the cmocka suite (SANITIZE=1: with ASan + UBSan)
+#   make clean
+# WERROR=1 (set by .ci/run) turns warnings into errors.
+
+CC      ?= cc
+PKG_CONFIG ?= pkg-config
+SANITIZE ?= 0
+WERROR  ?= 0
+
+# -ffp-contract=off: no fused multiply-add contraction, so pixels are the same on every
+# compiler and CPU (golden values and thread-count invariance depend on it).
+CFLAGS  ?= -O2
+CFLAGS  += -std=c11 -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
+           -ffp-contract=off -Iinclude -MMD -MP
+LDLIBS  += -lm -lpthread
+
+ifeq ($(WERROR),1)
+CFLAGS  += -Werror
+endif
+
+ifeq ($(SANITIZE),1)
+BUILD   := build/sanitize
+CFLAGS  += -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
+LDFLAGS += -fsanitize=address,undefined
+else
+BUILD   := build/release
+endif
+
+# Missing libraries are installed (Debian/Ubuntu, as root) or named, before any compile.
+DEPS_STAMP := build/.deps-ok
+$(DEPS_STAMP):
+	@$(PKG_CONFIG) --exists libpng cmocka 2>/dev/null || scripts/install-deps.sh
+	@mkdir -p build && touch $@
+
+PNG_CFLAGS = $(shell $(PKG_CONFIG) --cflags libpng 2>/dev/null)
+PNG_LIBS   = $(shell $(PKG_CONFIG) --libs libpng 2>/dev/null)
+CMOCKA_CFLAGS = $(shell $(PKG_CONFIG) --cflags cmocka 2>/dev/null)
+CMOCKA_LIBS   = $(shell $(PKG_CONFIG) --libs cmocka 2>/dev/null)
+
+LIB_SRC  := $(filter-out src/cli.c,$(wildcard src/*.c))
+LIB_OBJ  := $(LIB_SRC:src/%.c=$(BUILD)/src/%.o)
+TEST_SRC := $(wildcard tests/test_*.c)
+TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
+TEST_SUPPORT := $(wildcard tests/support/*.c)
+TEST_SUPPORT_OBJ := $(TEST_SUPPORT:tests/support/%.c=$(BUILD)/tests/support/%.o)
+SCENES   := $(wildcard scenes/*.scene)
+
+.PHONY: all run test clean deps
+all: lumina
+
+deps: $(DEPS_STAMP)
+
+lumina: $(BUILD)/lumina
+	@cp $< $@
+
+$(BUILD)/lumina: $(LIB_OBJ) $(BUILD)/src/cli.o
+	$(CC) $(LDFLAGS) -o $@ $^ $(PNG_LIBS) $(LDLIBS)
+
+$(BUILD)/src/%.o: src/%.c | $(DEPS_STAMP)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) $(PNG_CFLAGS) -c -o $@ $<
+
+$(BUILD)/tests/support/%.o: tests/support/%.c | $(DEPS_STAMP)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) $(CMOCKA_CFLAGS) -Itests -c -o $@ $<
+
+$(BUILD)/tests/%.o: tests/%.c | $(DEPS_STAMP)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) $(CMOCKA_CFLAGS) -Itests -c -o $@ $<
+
+$(BUILD)/tests/test_%: $(BUILD)/tests/test_%.o $(TEST_SUPPORT_OBJ) $(LIB_OBJ)
+	$(CC) $(LDFLAGS) -o $@ $^ $(CMOCKA_LIBS) $(PNG_LIBS) $(LDLIBS)
+
+# Every suite runs (a failure does not stop the others); the script ends with cmocka's
+# summary of the last suite and a total line, and fails if any suite failed.
+# The command-line suite runs the binary, so the binary is built first.
+test: $(TEST_BIN) $(if $(wildcard src/cli.c),$(BUILD)/lumina)
+	@LUMINA=$(BUILD)/lumina scripts/run-tests.sh $(TEST_BIN)
+
+run: lumina
+	@mkdir -p out
+	@for s in $(SCENES); do \
+	  echo "render $$s"; ./lumina render "$$s" || exit 1; \
+	done
+
+clean:
+	rm -rf build lumina
+
+-include $(LIB_OBJ:.o=.d) $(BUILD)/src/cli.d $(TEST_BIN:=.d)

@@ -1,0 +1,117 @@
+/* lumina/lighting.h: the OpenGL fixed-function lighting equation, one pure function a term.
+ *
+ *   color = emission
+ *         + ambient_lightmodel * ambient_material
+ *         + sum over lights i of  attenuation_i * spot_i * (ambient_i + diffuse_i + specular_i)
+ *
+ * (OpenGL 2.1 section 2.14.1.) Every vector here is in eye space, every direction unit
+ * length unless said otherwise, and * between colours is component-wise. The Gouraud
+ * (per-vertex) and Phong (per-fragment) shaders call exactly these functions.
+ *
+ * Documented choices where the spec leaves a value undefined:
+ *   - a zero (or non-finite) normal has no diffuse and no specular: emission and ambient only;
+ *   - a point light exactly at the shaded point has L = 0: no diffuse, no specular, and its
+ *     ambient term still counts, times the attenuation at distance 0 (1 / kc);
+ *   - the attenuation denominator is clamped to at least LUM_ATTENUATION_MIN_DENOMINATOR,
+ *     so kc = 0 at distance 0 stays finite;
+ *   - 0^0 = 1 (GL 2.1 section 2.1.1) for both the shininess and the spot exponent;
+ *   - a degenerate half vector (L + V = 0) is the zero vector: N.H = 0.
+ */
+#ifndef LUMINA_LIGHTING_H
+#define LUMINA_LIGHTING_H
+
+#include "lumina/math.h"
+
+#define LUM_MAX_LIGHTS 64
+#define LUM_ATTENUATION_MIN_DENOMINATOR 1e-6f
+
+typedef enum {
+    LUM_SPECULAR_PHONG, /* f = max(R.V, 0), R = reflect(-L, N): the lecture's formula */
+    LUM_SPECULAR_BLINN  /* f = max(N.H, 0), H = normalize(L + V): OpenGL fixed function */
+} lum_specular_model;
+
+typedef struct {
+    lum_vec3 emission, ambient, diffuse, specular;
+    float shininess; /* >= 0; GL limits it to [0, 128], lumina does not */
+    float alpha;     /* the alpha of the lit colour: the diffuse alpha, as in GL */
+} lum_material;
+
+typedef struct {
+    /* Eye space. w = 1: a point light at (x, y, z). w = 0: a directional light, and
+     * (x, y, z) is the direction TOWARDS the light, as glLightfv(GL_POSITION) takes it. */
+    lum_vec4 position;
+    lum_vec3 ambient, diffuse, specular;
+    float constant_attenuation, linear_attenuation, quadratic_attenuation; /* kc, kl, kq */
+    lum_vec3 spot_direction; /* eye space; normalized by lum_light_prepare */
+    float spot_cutoff_deg;   /* [0, 90], or 180 for "not a spot light" */
+    float spot_exponent;     /* >= 0 */
+    float spot_cos_cutoff;   /* derived by lum_light_prepare: cos(cutoff), exactly 0 at 90 */
+} lum_light;
+
+typedef struct {
+    lum_vec3 ambient;       /* the global (light-model) ambient */
+    bool local_viewer;      /* V = normalize(-p) if true, (0, 0, 1) if false */
+    bool specular_facing;   /* OpenGL's rule: no specular where N.L <= 0. The labs omit it. */
+    lum_specular_model specular_model;
+} lum_light_model;
+
+/* The equation split into the images a student looks at; their sum is the colour.
+ * ambient holds the global ambient plus every light's attenuated, spot-weighted ambient. */
+typedef struct {
+    lum_vec3 emission, ambient, diffuse, specular;
+} lum_light_terms;
+
+/* OpenGL's defaults: material ambient 0.2, diffuse 0.8, specular 0, emission 0, shininess 0,
+ * alpha 1; light 0 diffuse and specular 1, other lights 0, ambient 0, position (0,0,1,0),
+ * attenuation (1,0,0), spot direction (0,0,-1), cutoff 180, exponent 0; light model ambient
+ * 0.2, infinite viewer, facing test on, Blinn-Phong. */
+lum_material lum_material_default(void);
+lum_light lum_light_default(int index);
+lum_light_model lum_light_model_default(void);
+
+/* Derive spot_cos_cutoff and normalize spot_direction. Call after changing either. */
+void lum_light_prepare(lum_light *light);
+
+/* emission */
+lum_vec3 lum_light_emission(const lum_material *m);
+/* ambient_lightmodel * ambient_material */
+lum_vec3 lum_light_global_ambient(const lum_light_model *lm, const lum_material *m);
+/* ambient_light * ambient_material (before attenuation and spot) */
+lum_vec3 lum_light_ambient(const lum_light *l, const lum_material *m);
+/* max(n_dot_l, 0) * diffuse_light * diffuse_material */
+lum_vec3 lum_light_diffuse(float n_dot_l, const lum_light *l, const lum_material *m);
+
+/* The unit vector from p_eye towards the light, and the distance to it (0 for directional
+ * lights). The zero vector when the light sits at p_eye. */
+lum_vec3 lum_light_vector(const lum_light *l, lum_vec3 p_eye, float *distance);
+/* V: normalize(-p_eye) for a local viewer (zero at the eye itself), (0,0,1) otherwise. */
+lum_vec3 lum_view_vector(const lum_light_model *lm, lum_vec3 p_eye);
+
+/* max(R.V, 0)^shininess with R = 2 (N.L) N - L. */
+float lum_specular_phong(lum_vec3 n, lum_vec3 l, lum_vec3 v, float shininess);
+/* max(N.H, 0)^shininess with H = normalize(L + V). */
+float lum_specular_blinn(lum_vec3 n, lum_vec3 l, lum_vec3 v, float shininess);
+/* The model's choice of the two above, forced to 0 where the facing test is on and
+ * N.L <= 0 (OpenGL: f_i = 0 unless N.L > 0). */
+float lum_specular_factor(const lum_light_model *lm, lum_vec3 n, lum_vec3 l, lum_vec3 v,
+                          float shininess);
+/* factor * specular_light * specular_material */
+lum_vec3 lum_light_specular(float factor, const lum_light *l, const lum_material *m);
+
+/* 1 / (kc + kl d + kq d^2) for point lights, 1 for directional ones. */
+float lum_light_attenuation(const lum_light *l, float distance);
+/* 1 if cutoff is 180; else max(-L.spot_direction, 0)^exponent when -L.spot_direction >=
+ * cos(cutoff), 0 outside the cone. l_vec is lum_light_vector's result. */
+float lum_light_spot(const lum_light *l, lum_vec3 l_vec);
+
+/* The whole equation at one point, term by term, unclamped. n_eye need not be unit length
+ * (it is normalized here, which is what Phong shading needs after interpolation). */
+lum_light_terms lum_light_evaluate_terms(const lum_light_model *lm, const lum_light *lights,
+                                         int light_count, const lum_material *m, lum_vec3 p_eye,
+                                         lum_vec3 n_eye);
+/* emission + ambient + diffuse + specular of the above, unclamped. */
+lum_vec3 lum_light_evaluate(const lum_light_model *lm, const lum_light *lights, int light_count,
+                            const lum_material *m, lum_vec3 p_eye, lum_vec3 n_eye);
+lum_vec3 lum_light_terms_sum(const lum_light_terms *t);
+
+#endif

@@ -1,0 +1,69 @@
+/* lumina/math.h: the small vector and matrix algebra every stage uses.
+ *
+ * Conventions (OpenGL's, stated once here):
+ *   - right-handed eye space, the camera looks down -z, y up;
+ *   - matrices are column-major (m[col * 4 + row]) and multiply column vectors: p' = M p;
+ *   - angles in the public API are in degrees, as glRotate and gluPerspective take them;
+ *   - projections map eye depth to clip z in [0, w] (D3D / glClipControl ZERO_TO_ONE), so
+ *     depth z/w lands in [0, 1] with no "* 0.5 + 0.5" step that would waste float precision.
+ */
+#ifndef LUMINA_MATH_H
+#define LUMINA_MATH_H
+
+#include <math.h>
+#include <stdbool.h>
+
+typedef struct { float x, y, z; } lum_vec3;
+typedef struct { float x, y, z, w; } lum_vec4;
+typedef struct { float m[16]; } lum_mat4; /* column-major */
+typedef struct { float m[9]; } lum_mat3;  /* column-major */
+
+static inline lum_vec3 lum_vec3_make(float x, float y, float z) { return (lum_vec3){x, y, z}; }
+static inline lum_vec3 lum_vec3_splat(float s) { return (lum_vec3){s, s, s}; }
+static inline lum_vec4 lum_vec4_make(float x, float y, float z, float w) { return (lum_vec4){x, y, z, w}; }
+static inline lum_vec3 lum_vec3_add(lum_vec3 a, lum_vec3 b) { return (lum_vec3){a.x + b.x, a.y + b.y, a.z + b.z}; }
+static inline lum_vec3 lum_vec3_sub(lum_vec3 a, lum_vec3 b) { return (lum_vec3){a.x - b.x, a.y - b.y, a.z - b.z}; }
+static inline lum_vec3 lum_vec3_scale(lum_vec3 a, float s) { return (lum_vec3){a.x * s, a.y * s, a.z * s}; }
+static inline lum_vec3 lum_vec3_neg(lum_vec3 a) { return (lum_vec3){-a.x, -a.y, -a.z}; }
+/* Component-wise product: how a light colour filters a material colour. */
+static inline lum_vec3 lum_vec3_mul(lum_vec3 a, lum_vec3 b) { return (lum_vec3){a.x * b.x, a.y * b.y, a.z * b.z}; }
+static inline float lum_vec3_dot(lum_vec3 a, lum_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+static inline lum_vec3 lum_vec3_cross(lum_vec3 a, lum_vec3 b)
+{
+    return (lum_vec3){a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+static inline lum_vec3 lum_vec4_xyz(lum_vec4 v) { return (lum_vec3){v.x, v.y, v.z}; }
+static inline bool lum_vec3_is_finite(lum_vec3 v) { return isfinite(v.x) && isfinite(v.y) && isfinite(v.z); }
+
+/* Length without overflow or underflow: scale by the largest component first, so a
+ * normal of length 1e-40 (denormal) or 1e30 (its square overflows) still has a length. */
+float lum_vec3_length(lum_vec3 v);
+
+/* v / |v|, or the zero vector when v is zero or not finite. Never NaN: a zero normal
+ * then lights as "no diffuse, no specular" (see lighting.h), which is documented. */
+lum_vec3 lum_vec3_normalize(lum_vec3 v);
+
+lum_mat4 lum_mat4_identity(void);
+lum_mat4 lum_mat4_mul(const lum_mat4 *a, const lum_mat4 *b); /* a * b */
+lum_vec4 lum_mat4_mul_vec4(const lum_mat4 *m, lum_vec4 v);
+lum_vec3 lum_mat4_mul_point(const lum_mat4 *m, lum_vec3 p);     /* w = 1, no divide */
+lum_vec3 lum_mat4_mul_direction(const lum_mat4 *m, lum_vec3 d); /* upper 3x3 only */
+lum_mat4 lum_mat4_translate(lum_vec3 t);
+lum_mat4 lum_mat4_scale(lum_vec3 s);
+/* Rotation by angle_deg about axis (normalized inside), counter-clockwise looking
+ * down the axis towards the origin, as glRotate. A zero axis gives the identity. */
+lum_mat4 lum_mat4_rotate(float angle_deg, lum_vec3 axis);
+/* gluLookAt. The caller guarantees eye != target and up not parallel to the view. */
+lum_mat4 lum_mat4_look_at(lum_vec3 eye, lum_vec3 target, lum_vec3 up);
+/* gluPerspective with clip z in [0, w]; far = INFINITY gives the infinite far plane
+ * (z_clip = -z_eye - near, w_clip = -z_eye: depth = 1 - near / distance). */
+lum_mat4 lum_mat4_perspective(float fovy_deg, float aspect, float near, float far);
+/* glOrtho with clip z in [0, w]. */
+lum_mat4 lum_mat4_ortho(float left, float right, float bottom, float top, float near, float far);
+
+/* The normal matrix: the inverse transpose of m's upper 3x3, so normals stay
+ * perpendicular to surfaces under non-uniform scale. False (and identity) if singular. */
+bool lum_mat4_normal_matrix(const lum_mat4 *m, lum_mat3 *out);
+lum_vec3 lum_mat3_mul_vec3(const lum_mat3 *m, lum_vec3 v);
+
+#endif
