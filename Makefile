@@ -49,6 +49,7 @@ TEST_SUPPORT_OBJ := $(TEST_SUPPORT:tests/support/%.c=$(BUILD)/tests/support/%.o)
 SCENES   := $(wildcard scenes/*.scene)
 
 .PHONY: all run test clean deps
+.SECONDARY: # keep object files make would otherwise delete as intermediates
 all: lumina
 
 deps: $(DEPS_STAMP)

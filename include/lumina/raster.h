@@ -1,0 +1,177 @@
+/* lumina/raster.h: the pipeline from shaded vertices to pixels, one stage a file.
+ *
+ *   vertex.c  run the vertex shader on every vertex              -> lum_clip_vertex
+ *   clip.c    clip each triangle in homogeneous clip space        -> a convex polygon
+ *   setup.c   divide, viewport, snap, edge equations, cull        -> lum_setup_triangle
+ *   raster.c  8x8 blocks, coverage, depth test, fragment batches  -> the framebuffer
+ *   draw.c    runs the four for one draw call
+ *
+ * Conventions (stated once, here):
+ *   - window space: x right, y DOWN, origin at the top-left corner of the image (PNG row
+ *     order), pixel (i, j) has its centre at (i + 0.5, j + 0.5), as D3D11 section 3.3.1;
+ *   - fixed-point raster: vertices snapped to 1/2^subpixel_bits of a pixel, round to
+ *     nearest even (D3D11 section 3.4.1), edge functions exact in 64-bit integers;
+ *   - fill rule: top-left (D3D11 section 3.4.2.1): a pixel centre exactly on an edge belongs
+ *     to the triangle if the edge is a top edge (horizontal, above the interior) or a left
+ *     edge, so triangles sharing an edge cover each pixel exactly once;
+ *   - front faces are counter-clockwise as seen on screen (OpenGL's GL_CCW, y up);
+ *   - depth is z/w in [0, 1] (0 at the near plane), a float per pixel, test LESS,
+ *     interpolated linearly in screen space; varyings perspective-correctly.
+ */
+#ifndef LUMINA_RASTER_H
+#define LUMINA_RASTER_H
+
+#include <stdint.h>
+
+#include "lumina/error.h"
+#include "lumina/options.h"
+#include "lumina/shader.h"
+
+/* The largest image: 16384 x 16384 (1 GiB of colour and depth; checked before allocation). */
+#define LUM_MAX_IMAGE_SIZE 16384
+
+/* Guard band: after clipping, every window coordinate lies in [-G, G] with
+ * G = LUM_GUARD_BAND_PIXELS, so a snapped coordinate needs at most
+ * log2(G) + subpixel_bits + 1 = 16 + 8 + 1 = 25 bits, and an edge function (the difference
+ * of two products of 26-bit differences) at most 2 * 26 + 1 = 53 bits: exact in int64_t
+ * with 10 bits to spare. Triangles reaching further out are clipped against the guard-band
+ * planes in clip space (clip.c), never left to overflow. */
+#define LUM_GUARD_BAND_PIXELS 65536
+
+typedef struct {
+    int width, height;
+    uint8_t *rgba;  /* width * height * 4, row 0 at the top */
+    float *depth;   /* width * height, z/w in [0, 1] */
+} lum_framebuffer;
+
+/* framebuffer.c */
+bool lum_framebuffer_init(lum_framebuffer *fb, int width, int height, lum_error *err);
+void lum_framebuffer_free(lum_framebuffer *fb);
+/* Fill colour (clamped and quantized like any fragment) and depth 1 (the far plane). */
+void lum_framebuffer_clear(lum_framebuffer *fb, lum_vec4 color);
+/* round(clamp(c, 0, 1) * 255): NaN becomes 0, so no NaN ever reaches a pixel. */
+uint8_t lum_quantize_channel(float c);
+void lum_framebuffer_store(lum_framebuffer *fb, int x, int y, lum_vec4 color);
+
+/* What each stage did during one draw (or a whole frame, summed). */
+typedef struct {
+    long vertices_shaded;
+    long triangles_in;
+    long triangles_discarded_nonfinite; /* NaN or infinite clip coordinates */
+    long triangles_outside;             /* trivially outside one clip plane */
+    long triangles_clipped;             /* crossed a clip plane and were cut */
+    long clip_triangles_out;            /* pieces made by clipping */
+    long triangles_zero_area;           /* degenerate after snapping */
+    long triangles_culled;              /* back or front face culling */
+    long triangles_rasterized;
+    long blocks_visited, blocks_rejected, blocks_accepted_whole;
+    long fragments_covered, fragments_passed_depth;
+} lum_stats;
+
+void lum_stats_add(lum_stats *total, const lum_stats *s);
+
+/* ---- vertex stage output, clip stage in/out ---- */
+typedef struct {
+    lum_vec4 position; /* clip space */
+    float varyings[LUM_MAX_VARYINGS];
+} lum_clip_vertex;
+
+/* Run the vertex shader on each of `count` vertices (vertex.c). */
+void lum_shade_vertices(const lum_program *p, const lum_vertex_in *in, int count,
+                        lum_clip_vertex *out);
+
+/* Enough for a triangle clipped by every plane clip.c uses (3 + one per plane). */
+#define LUM_CLIP_MAX_VERTICES 12
+
+typedef struct {
+    bool far_plane;   /* clip 0 <= z <= w (finite far), or only 0 <= z */
+    float guard_x, guard_y; /* |x| <= guard_x * w, |y| <= guard_y * w keeps the guard band */
+} lum_clip_planes;
+
+/* The clip planes for a viewport of width x height pixels. */
+lum_clip_planes lum_clip_planes_for_viewport(int width, int height, bool finite_far);
+
+/* Clip the triangle against z >= 0 (near), z <= w (far, if enabled), the guard band and
+ * w > 0. Writes the convex polygon (in the triangle's winding) to out and returns its vertex
+ * count, 0 if nothing is left; *clipped tells whether any plane cut the triangle. Vertices
+ * inside all planes are copied bit-exactly; a new vertex on edge AB is computed from the inside endpoint towards
+ * the outside one, so clipping AB and BA gives identical bits (no cracks between
+ * neighbours). Varyings are interpolated in clip space, which is perspective-correct. */
+int lum_clip_triangle(const lum_clip_vertex *const in[3], const lum_clip_planes *planes,
+                      int varying_count, lum_clip_vertex out[LUM_CLIP_MAX_VERTICES],
+                      bool *clipped);
+
+/* ---- setup stage ---- */
+
+/* One edge function, positive inside the triangle.
+ * Fixed path: E(X, Y) = a X + b Y + c over snapped coordinates (units of 2^-subpixel_bits),
+ * exact in int64_t. Float path: E(x, y) = fa (x - fx) + fb (y - fy) in pixels, with (fx, fy)
+ * a vertex of the edge, in single precision and unsnapped (for study: it is not exact). */
+typedef struct {
+    int64_t a, b, c;
+    int64_t bias;     /* 0 for top-left edges, 1 otherwise: covered iff E - bias >= 0 */
+    float fa, fb, fx, fy;
+    bool top_left;
+} lum_edge;
+
+typedef struct {
+    lum_raster_mode mode;
+    int subpixel_bits;
+    /* Window position of each vertex after the viewport transform, in pixels (float path)
+     * and snapped (fixed path). Edge k is opposite vertex k: from v[k+1] to v[k+2]. */
+    double wx[3], wy[3];
+    int64_t sx[3], sy[3];
+    lum_edge edge[3];
+    double inv_area2;       /* 1 / (twice the signed area), in the units of the edges */
+    float z[3];             /* window depth z/w per vertex */
+    float inv_w[3];         /* 1/w per vertex, for perspective-correct varyings */
+    const float *varyings[3];
+    const float *provoking; /* FLAT varyings come from here (the original triangle's last vertex) */
+    bool front_facing;
+    int min_x, min_y, max_x, max_y; /* pixel bounding box, clamped to the viewport, inclusive */
+} lum_setup_triangle;
+
+typedef enum {
+    LUM_SETUP_OK, LUM_SETUP_ZERO_AREA, LUM_SETUP_CULLED, LUM_SETUP_OUTSIDE_VIEWPORT
+} lum_setup_result;
+
+/* Snap a window coordinate to 2^-bits of a pixel, round to nearest even. */
+int64_t lum_snap(double window_coord, int subpixel_bits);
+
+/* Set up the triangle (a, b, c) for a viewport of width x height. */
+lum_setup_result lum_setup(lum_setup_triangle *t, const lum_clip_vertex *a,
+                           const lum_clip_vertex *b, const lum_clip_vertex *c,
+                           const float *provoking, int width, int height,
+                           lum_raster_mode mode, int subpixel_bits, lum_cull cull);
+
+/* Whether the pixel centre (px, py) is covered, by the exact rule of the triangle's mode. */
+bool lum_setup_covers(const lum_setup_triangle *t, int px, int py);
+
+/* ---- raster stage ---- */
+typedef struct {
+    bool depth_test; /* LESS; false: every covered fragment passes */
+    bool depth_write;
+} lum_depth_state;
+
+void lum_raster_triangle(lum_framebuffer *fb, const lum_setup_triangle *t, const lum_program *p,
+                         lum_depth_state depth, lum_stats *stats);
+
+/* ---- one draw call (draw.c) ---- */
+typedef struct {
+    const lum_vertex_in *vertices;
+    int vertex_count;
+    const uint32_t *indices; /* 3 per triangle */
+    int triangle_count;
+    lum_program program;
+    lum_raster_mode raster;
+    int subpixel_bits;
+    lum_cull cull;
+    bool finite_far; /* whether to clip against the far plane */
+    lum_depth_state depth;
+} lum_draw_call;
+
+/* Shade, clip, set up and rasterize every triangle of the call. False (err filled) only if
+ * memory for the shaded vertices cannot be had. */
+bool lum_draw(lum_framebuffer *fb, const lum_draw_call *call, lum_stats *stats, lum_error *err);
+
+#endif

@@ -1,0 +1,111 @@
+/* lumina/shader.h: CPU "shaders", plain C callbacks the pipeline calls.
+ *
+ * A program is a vertex shader, a fragment shader, a uniform block both receive as an
+ * opaque pointer, and the layout of the float varyings the first passes to the second,
+ * with one interpolation qualifier each (as GLSL's smooth / flat / noperspective):
+ *
+ *   vertex shader:   (uniforms, vertex attributes) -> clip-space position + varyings
+ *   fragment shader: (uniforms, a batch of up to LUM_FRAGMENT_BATCH fragments) -> colours
+ *
+ * Fragments arrive in batches laid out as structure-of-arrays (varying[k][i] is varying k
+ * of fragment i), so a shader's loop over i runs over contiguous floats the compiler can
+ * vectorize. Only fragments that passed the depth test are shaded. Output colours are
+ * unclamped floats; the framebuffer clamps them to [0, 1] and rounds to 8 bits.
+ *
+ * A minimal custom program (shows the eye-space normal as a colour):
+ *
+ *   static lum_vec4 normal_vs(const void *u, const lum_vertex_in *in, float *out) {
+ *       const lum_transform_uniforms *t = u;
+ *       lum_vec3 n = lum_vec3_normalize(lum_mat3_mul_vec3(&t->normal_matrix, in->normal));
+ *       out[0] = n.x; out[1] = n.y; out[2] = n.z;
+ *       return lum_mat4_mul_vec4(&t->mvp, (lum_vec4){in->position.x, in->position.y,
+ *                                                    in->position.z, 1});
+ *   }
+ *   static void normal_fs(const void *u, const lum_fragment_batch *b, lum_vec4 *out) {
+ *       for (int i = 0; i < b->count; i++)
+ *           out[i] = (lum_vec4){0.5f + 0.5f * b->varying[0][i], 0.5f + 0.5f * b->varying[1][i],
+ *                               0.5f + 0.5f * b->varying[2][i], 1};
+ *   }
+ *   lum_program p = {normal_vs, normal_fs, &uniforms, 3,
+ *                    {LUM_INTERP_SMOOTH, LUM_INTERP_SMOOTH, LUM_INTERP_SMOOTH}};
+ */
+#ifndef LUMINA_SHADER_H
+#define LUMINA_SHADER_H
+
+#include "lumina/lighting.h"
+#include "lumina/math.h"
+#include "lumina/options.h"
+
+#define LUM_MAX_VARYINGS 16
+#define LUM_FRAGMENT_BATCH 64 /* one 8x8 raster block */
+
+typedef enum {
+    LUM_INTERP_SMOOTH,        /* perspective-correct: interpolate v/w and 1/w, divide */
+    LUM_INTERP_FLAT,          /* the provoking (last) vertex's value, as GL_LAST_VERTEX_CONVENTION */
+    LUM_INTERP_NOPERSPECTIVE  /* linear in screen space */
+} lum_interp;
+
+/* The attributes of one vertex, in model space. color is (1,1,1,1) when the mesh has none. */
+typedef struct {
+    lum_vec3 position;
+    lum_vec3 normal;
+    lum_vec4 color;
+} lum_vertex_in;
+
+/* Writes the varyings (program.varying_count floats) to out and returns the clip-space position. */
+typedef lum_vec4 (*lum_vertex_shader_fn)(const void *uniforms, const lum_vertex_in *in, float *out);
+
+typedef struct {
+    int count;                     /* 1..LUM_FRAGMENT_BATCH */
+    int x[LUM_FRAGMENT_BATCH];     /* pixel column, 0 at the left */
+    int y[LUM_FRAGMENT_BATCH];     /* pixel row, 0 at the top */
+    float depth[LUM_FRAGMENT_BATCH]; /* window z in [0, 1] */
+    bool front_facing;             /* the whole batch comes from one triangle */
+    float varying[LUM_MAX_VARYINGS][LUM_FRAGMENT_BATCH];
+} lum_fragment_batch;
+
+/* Writes batch->count colours to out. */
+typedef void (*lum_fragment_shader_fn)(const void *uniforms, const lum_fragment_batch *batch,
+                                       lum_vec4 *out);
+
+typedef struct {
+    lum_vertex_shader_fn vertex;
+    lum_fragment_shader_fn fragment;
+    const void *uniforms;
+    int varying_count; /* 0..LUM_MAX_VARYINGS */
+    lum_interp interp[LUM_MAX_VARYINGS];
+} lum_program;
+
+/* ---- the built-in programs (shaders.c) ---- */
+
+/* Transforms every program needs: model-view, model-view-projection, and the normal
+ * matrix (inverse transpose of the model-view's upper 3x3). */
+typedef struct {
+    lum_mat4 modelview, mvp;
+    lum_mat3 normal_matrix;
+} lum_transform_uniforms;
+
+/* The uniform block of the built-in lighting programs. Lights are already in eye space. */
+typedef struct {
+    lum_transform_uniforms transform;
+    lum_light_model light_model;
+    const lum_light *lights;
+    int light_count;
+    lum_material material;
+    lum_color_material color_material; /* which material colours the vertex colour replaces */
+} lum_lighting_uniforms;
+
+/* flat:    the equation per vertex (at the vertex's position and normal), colour FLAT, so the
+ *          provoking vertex lights the whole triangle; with a face-normal mesh that is one
+ *          face normal per triangle (GL_FLAT).
+ * gouraud: the equation per vertex, clamped to [0, 1] there (as OpenGL clamps before
+ *          interpolation, GL 2.1 section 2.14), colour SMOOTH.
+ * phong:   eye-space position and normal (and vertex colour) SMOOTH, the normal
+ *          re-normalized and the equation evaluated per fragment. */
+lum_program lum_program_lit(lum_shading shading, const lum_lighting_uniforms *uniforms);
+
+/* The material the vertex colour c turns `m` into under colour material mode `mode`. */
+lum_material lum_material_with_vertex_color(const lum_material *m, lum_color_material mode,
+                                            lum_vec4 c);
+
+#endif

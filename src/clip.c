@@ -1,0 +1,126 @@
+/* clip.c: homogeneous clipping (Sutherland-Hodgman) before the perspective divide.
+ *
+ * Each plane is a distance d(v) that is >= 0 inside. Clipping happens in clip space, so the
+ * new vertices' varyings are interpolated linearly there, which is perspective-correct
+ * (GL 2.1 section 2.12). x and y are not clipped to the viewport, only to the guard band
+ * (raster.h): the rasterizer's bounding box does the rest, exactly and for free.
+ */
+#include "lumina/raster.h"
+
+#include <float.h>
+
+/* Below this w a vertex is "at the eye": dividing by it would overflow. Any standard
+ * projection keeps w >= near > 0 inside the near plane, so this plane only cuts geometry a
+ * custom vertex shader places at or behind the eye. */
+#define LUM_CLIP_W_MIN 1e-12f
+
+enum { PLANE_NEAR, PLANE_FAR, PLANE_W, PLANE_POS_X, PLANE_NEG_X, PLANE_POS_Y, PLANE_NEG_Y,
+       PLANE_COUNT };
+
+lum_clip_planes lum_clip_planes_for_viewport(int width, int height, bool finite_far)
+{
+    /* window x = (ndc_x + 1) * width / 2 stays within [-G, G] when |ndc_x| <= 2G/width - 1. */
+    return (lum_clip_planes){
+        .far_plane = finite_far,
+        .guard_x = 2.0f * LUM_GUARD_BAND_PIXELS / (float)width - 1.0f,
+        .guard_y = 2.0f * LUM_GUARD_BAND_PIXELS / (float)height - 1.0f,
+    };
+}
+
+static float plane_distance(int plane, const lum_clip_planes *cp, lum_vec4 p)
+{
+    switch (plane) {
+    case PLANE_NEAR: return p.z;
+    case PLANE_FAR: return p.w - p.z;
+    case PLANE_W: return p.w - LUM_CLIP_W_MIN;
+    case PLANE_POS_X: return cp->guard_x * p.w - p.x;
+    case PLANE_NEG_X: return cp->guard_x * p.w + p.x;
+    case PLANE_POS_Y: return cp->guard_y * p.w - p.y;
+    default: return cp->guard_y * p.w + p.y;
+    }
+}
+
+static bool plane_enabled(int plane, const lum_clip_planes *cp)
+{
+    return plane != PLANE_FAR || cp->far_plane;
+}
+
+/* The point where the edge from `inside` to `outside` crosses the plane:
+ *   t = d_in / (d_in - d_out),  v = inside + t (outside - inside).
+ * Always called with the inside vertex first, so both triangles sharing an edge compute
+ * the same bits. */
+static lum_clip_vertex intersect(const lum_clip_vertex *inside, float d_in,
+                                 const lum_clip_vertex *outside, float d_out, int varying_count)
+{
+    float t = d_in / (d_in - d_out);
+    lum_clip_vertex r;
+    const float *a = &inside->position.x, *b = &outside->position.x;
+    float *o = &r.position.x;
+    for (int k = 0; k < 4; k++)
+        o[k] = a[k] + t * (b[k] - a[k]);
+    for (int k = 0; k < varying_count; k++)
+        r.varyings[k] = inside->varyings[k] + t * (outside->varyings[k] - inside->varyings[k]);
+    for (int k = varying_count; k < LUM_MAX_VARYINGS; k++)
+        r.varyings[k] = 0.0f;
+    return r;
+}
+
+/* One Sutherland-Hodgman pass: the polygon `in` (n vertices) against one plane. */
+static int clip_polygon_to_plane(int plane, const lum_clip_planes *cp, const lum_clip_vertex *in,
+                                 int n, lum_clip_vertex *out, int varying_count)
+{
+    int m = 0;
+    for (int i = 0; i < n; i++) {
+        const lum_clip_vertex *cur = &in[i], *next = &in[(i + 1) % n];
+        float d_cur = plane_distance(plane, cp, cur->position);
+        float d_next = plane_distance(plane, cp, next->position);
+        bool cur_in = d_cur >= 0.0f, next_in = d_next >= 0.0f;
+        if (cur_in && next_in) {
+            out[m++] = *next;
+        } else if (cur_in) {
+            out[m++] = intersect(cur, d_cur, next, d_next, varying_count);
+        } else if (next_in) {
+            out[m++] = intersect(next, d_next, cur, d_cur, varying_count);
+            out[m++] = *next;
+        }
+    }
+    return m;
+}
+
+/* FLAT varyings are interpolated like the others; setup reads them from the provoking vertex. */
+int lum_clip_triangle(const lum_clip_vertex *const in[3], const lum_clip_planes *planes,
+                      int varying_count, lum_clip_vertex out[LUM_CLIP_MAX_VERTICES],
+                      bool *clipped)
+{
+    unsigned outside_all = ~0u, outside_any = 0u;
+    for (int v = 0; v < 3; v++) {
+        unsigned code = 0;
+        for (int p = 0; p < PLANE_COUNT; p++)
+            if (plane_enabled(p, planes) && !(plane_distance(p, planes, in[v]->position) >= 0.0f))
+                code |= 1u << p;
+        outside_all &= code;
+        outside_any |= code;
+    }
+    *clipped = outside_any != 0;
+    if (outside_all)
+        return 0;
+    if (!outside_any) {
+        for (int v = 0; v < 3; v++)
+            out[v] = *in[v];
+        return 3;
+    }
+    lum_clip_vertex buf[2][LUM_CLIP_MAX_VERTICES];
+    int n = 3;
+    for (int v = 0; v < 3; v++)
+        buf[0][v] = *in[v];
+    int src = 0;
+    for (int p = 0; p < PLANE_COUNT && n > 0; p++) {
+        if (!(outside_any & (1u << p)))
+            continue;
+        n = clip_polygon_to_plane(p, planes, buf[src], n, buf[1 - src], varying_count);
+        src = 1 - src;
+    }
+    for (int v = 0; v < n; v++)
+        out[v] = buf[src][v];
+    return n;
+}

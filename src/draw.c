@@ -1,0 +1,81 @@
+/* draw.c: one draw call through the pipeline: vertex shading, then per triangle clipping,
+ * setup and rasterization. The provoking vertex of every piece a clipped triangle makes is
+ * the original triangle's last vertex (GL_LAST_VERTEX_CONVENTION). */
+#include "lumina/raster.h"
+
+#include <stdlib.h>
+
+static bool clip_position_is_finite(const lum_clip_vertex *v)
+{
+    return isfinite(v->position.x) && isfinite(v->position.y) && isfinite(v->position.z) &&
+           isfinite(v->position.w);
+}
+
+static void count_setup_result(lum_setup_result r, lum_stats *stats)
+{
+    if (r == LUM_SETUP_ZERO_AREA)
+        stats->triangles_zero_area++;
+    else if (r == LUM_SETUP_CULLED)
+        stats->triangles_culled++;
+    else if (r == LUM_SETUP_OUTSIDE_VIEWPORT)
+        stats->triangles_outside++;
+}
+
+static void draw_piece(lum_framebuffer *fb, const lum_draw_call *call, const lum_clip_vertex *a,
+                       const lum_clip_vertex *b, const lum_clip_vertex *c, const float *provoking,
+                       lum_stats *stats)
+{
+    lum_setup_triangle t;
+    lum_setup_result r = lum_setup(&t, a, b, c, provoking, fb->width, fb->height, call->raster,
+                                   call->subpixel_bits, call->cull);
+    if (r != LUM_SETUP_OK) {
+        count_setup_result(r, stats);
+        return;
+    }
+    lum_raster_triangle(fb, &t, &call->program, call->depth, stats);
+}
+
+bool lum_draw(lum_framebuffer *fb, const lum_draw_call *call, lum_stats *stats, lum_error *err)
+{
+    lum_clip_vertex *shaded = malloc((size_t)(call->vertex_count > 0 ? call->vertex_count : 1) *
+                                     sizeof *shaded);
+    if (!shaded)
+        return lum_fail_oom(err, NULL);
+    lum_shade_vertices(&call->program, call->vertices, call->vertex_count, shaded);
+    stats->vertices_shaded += call->vertex_count;
+
+    lum_clip_planes planes = lum_clip_planes_for_viewport(fb->width, fb->height, call->finite_far);
+    for (int i = 0; i < call->triangle_count; i++) {
+        const uint32_t *idx = &call->indices[3 * i];
+        stats->triangles_in++;
+        if (idx[0] >= (uint32_t)call->vertex_count || idx[1] >= (uint32_t)call->vertex_count ||
+            idx[2] >= (uint32_t)call->vertex_count)
+            continue; /* meshes are validated on load; a bad index is skipped, never read */
+        const lum_clip_vertex *v[3] = {&shaded[idx[0]], &shaded[idx[1]], &shaded[idx[2]]};
+        if (!clip_position_is_finite(v[0]) || !clip_position_is_finite(v[1]) ||
+            !clip_position_is_finite(v[2])) {
+            stats->triangles_discarded_nonfinite++;
+            continue;
+        }
+        lum_clip_vertex poly[LUM_CLIP_MAX_VERTICES];
+        bool clipped;
+        int n = lum_clip_triangle(v, &planes, call->program.varying_count, poly, &clipped);
+        if (n < 3) {
+            stats->triangles_outside++;
+            continue;
+        }
+        const float *provoking = v[2]->varyings;
+        if (!clipped) {
+            draw_piece(fb, call, v[0], v[1], v[2], provoking, stats);
+            continue;
+        }
+        stats->triangles_clipped++;
+        /* The clipped polygon is convex: a fan from its first vertex covers it exactly. */
+        for (int k = 1; k + 1 < n; k++) {
+            stats->clip_triangles_out++;
+            draw_piece(fb, call, &poly[0], &poly[k], &poly[k + 1], provoking, stats);
+        }
+    }
+    free(shaded);
+    return true;
+}

@@ -1,0 +1,68 @@
+/* framebuffer.c: the colour and depth buffers. Colours arrive as unclamped floats and are
+ * stored as 8-bit RGBA: clamped to [0, 1] and rounded to the nearest of the 256 levels
+ * k / 255 (GL 2.1 section 2.14.9). */
+#include "lumina/raster.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+bool lum_framebuffer_init(lum_framebuffer *fb, int width, int height, lum_error *err)
+{
+    memset(fb, 0, sizeof *fb);
+    if (width < 1 || height < 1 || width > LUM_MAX_IMAGE_SIZE || height > LUM_MAX_IMAGE_SIZE)
+        return lum_fail(err, LUM_EXIT_BAD_INPUT, NULL, 0, 0,
+                        "image size %dx%d is outside 1x1 .. %dx%d", width, height,
+                        LUM_MAX_IMAGE_SIZE, LUM_MAX_IMAGE_SIZE);
+    size_t pixels = (size_t)width * (size_t)height;
+    fb->rgba = malloc(pixels * 4);
+    fb->depth = malloc(pixels * sizeof *fb->depth);
+    if (!fb->rgba || !fb->depth) {
+        lum_framebuffer_free(fb);
+        return lum_fail_oom(err, NULL);
+    }
+    fb->width = width;
+    fb->height = height;
+    return true;
+}
+
+void lum_framebuffer_free(lum_framebuffer *fb)
+{
+    free(fb->rgba);
+    free(fb->depth);
+    memset(fb, 0, sizeof *fb);
+}
+
+uint8_t lum_quantize_channel(float c)
+{
+    /* Written so that NaN fails both comparisons and becomes 0. */
+    float clamped = c > 0.0f ? (c < 1.0f ? c : 1.0f) : 0.0f;
+    return (uint8_t)(clamped * 255.0f + 0.5f);
+}
+
+void lum_framebuffer_store(lum_framebuffer *fb, int x, int y, lum_vec4 color)
+{
+    uint8_t *px = &fb->rgba[((size_t)y * fb->width + x) * 4];
+    px[0] = lum_quantize_channel(color.x);
+    px[1] = lum_quantize_channel(color.y);
+    px[2] = lum_quantize_channel(color.z);
+    px[3] = lum_quantize_channel(color.w);
+}
+
+void lum_framebuffer_clear(lum_framebuffer *fb, lum_vec4 color)
+{
+    size_t pixels = (size_t)fb->width * fb->height;
+    uint8_t q[4] = {lum_quantize_channel(color.x), lum_quantize_channel(color.y),
+                    lum_quantize_channel(color.z), lum_quantize_channel(color.w)};
+    for (size_t i = 0; i < pixels; i++) {
+        memcpy(&fb->rgba[i * 4], q, 4);
+        fb->depth[i] = 1.0f;
+    }
+}
+
+void lum_stats_add(lum_stats *total, const lum_stats *s)
+{
+    long *t = (long *)total;
+    const long *a = (const long *)s;
+    for (size_t i = 0; i < sizeof *s / sizeof(long); i++)
+        t[i] += a[i];
+}

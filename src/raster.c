@@ -1,0 +1,194 @@
+/* raster.c: coverage, depth test and fragment shading, one 8x8 block at a time.
+ *
+ * The bounding box is walked in blocks aligned to 8 pixels. For the fixed-point path each
+ * block is first classified from its four corner pixel centres: an edge function is linear,
+ * so its extremes over the block are at corners. A block outside one edge is rejected, a
+ * block inside all three is accepted whole, the rest are tested pixel by pixel with the
+ * edge functions stepped exactly in integers. The float path tests every pixel directly.
+ * Covered pixels are depth-tested (LESS), and the survivors of a block form one batch for
+ * the fragment shader.
+ */
+#include "lumina/raster.h"
+
+#include <string.h>
+
+#define BLOCK 8
+
+/* Bit (j * 8 + i) of a block mask is pixel (bx + i, by + j). */
+typedef uint64_t block_mask;
+
+/* The pixels of block (bx, by) that lie inside the triangle's bounding box. */
+static block_mask bbox_mask(const lum_setup_triangle *t, int bx, int by)
+{
+    int x0 = t->min_x > bx ? t->min_x - bx : 0;
+    int x1 = t->max_x < bx + BLOCK - 1 ? t->max_x - bx : BLOCK - 1;
+    int y0 = t->min_y > by ? t->min_y - by : 0;
+    int y1 = t->max_y < by + BLOCK - 1 ? t->max_y - by : BLOCK - 1;
+    uint64_t row = ((1u << (x1 + 1)) - 1) & ~((1u << x0) - 1);
+    block_mask m = 0;
+    for (int j = y0; j <= y1; j++)
+        m |= row << (j * BLOCK);
+    return m;
+}
+
+/* Fixed path. E at pixel centre (X, Y) in sub-pixel units: a X + b Y + c; one pixel to the
+ * right adds a 2^S, one pixel down adds b 2^S. */
+static block_mask coverage_fixed(const lum_setup_triangle *t, int bx, int by, lum_stats *stats)
+{
+    const int64_t one = (int64_t)1 << t->subpixel_bits, half = one / 2;
+    const int64_t X = bx * one + half, Y = by * one + half;
+    int64_t e00[3], step_x[3], step_y[3];
+    bool whole[3];
+    for (int k = 0; k < 3; k++) {
+        const lum_edge *e = &t->edge[k];
+        step_x[k] = e->a * one;
+        step_y[k] = e->b * one;
+        e00[k] = e->a * X + e->b * Y + e->c - e->bias;
+        int64_t across_x = step_x[k] * (BLOCK - 1), across_y = step_y[k] * (BLOCK - 1);
+        int64_t lo = e00[k] + (across_x < 0 ? across_x : 0) + (across_y < 0 ? across_y : 0);
+        int64_t hi = e00[k] + (across_x > 0 ? across_x : 0) + (across_y > 0 ? across_y : 0);
+        if (hi < 0) {
+            stats->blocks_rejected++;
+            return 0;
+        }
+        whole[k] = lo >= 0;
+    }
+    block_mask box = bbox_mask(t, bx, by);
+    if (whole[0] && whole[1] && whole[2]) {
+        stats->blocks_accepted_whole++;
+        return box;
+    }
+    block_mask m = 0;
+    for (int j = 0; j < BLOCK; j++) {
+        int64_t e[3];
+        for (int k = 0; k < 3; k++)
+            e[k] = e00[k] + j * step_y[k];
+        for (int i = 0; i < BLOCK; i++) {
+            if ((e[0] | e[1] | e[2]) >= 0) /* all three non-negative: the sign bits are clear */
+                m |= (block_mask)1 << (j * BLOCK + i);
+            for (int k = 0; k < 3; k++)
+                e[k] += step_x[k];
+        }
+    }
+    return m & box;
+}
+
+static block_mask coverage_float(const lum_setup_triangle *t, int bx, int by)
+{
+    block_mask box = bbox_mask(t, bx, by), m = 0;
+    for (int bit = 0; bit < BLOCK * BLOCK; bit++)
+        if ((box >> bit & 1) && lum_setup_covers(t, bx + bit % BLOCK, by + bit / BLOCK))
+            m |= (block_mask)1 << bit;
+    return m;
+}
+
+/* Screen-space barycentric weights of pixel (x, y): lambda_k = E_k(p) / E_k(v_k). */
+static void barycentrics(const lum_setup_triangle *t, int x, int y, float lambda[3])
+{
+    if (t->mode == LUM_RASTER_FIXED) {
+        const int64_t one = (int64_t)1 << t->subpixel_bits;
+        int64_t X = x * one + one / 2, Y = y * one + one / 2;
+        for (int k = 0; k < 3; k++) {
+            const lum_edge *e = &t->edge[k];
+            lambda[k] = (float)((double)(e->a * X + e->b * Y + e->c) * t->inv_area2);
+        }
+    } else {
+        float px = (float)x + 0.5f, py = (float)y + 0.5f;
+        for (int k = 0; k < 3; k++) {
+            const lum_edge *e = &t->edge[k];
+            float E = e->fa * (px - e->fx) + e->fb * (py - e->fy);
+            lambda[k] = (float)((double)E * t->inv_area2);
+        }
+    }
+}
+
+/* Fill the batch's varyings from the weights of its fragments:
+ *   smooth:        v = sum lambda_k q_k v_k / sum lambda_k q_k  with q_k = 1 / w_k
+ *   noperspective: v = sum lambda_k v_k
+ *   flat:          v = the provoking vertex's value */
+static void interpolate_varyings(const lum_setup_triangle *t, const lum_program *p,
+                                 lum_fragment_batch *b, float lambda[][3])
+{
+    float persp[LUM_FRAGMENT_BATCH][3];
+    for (int i = 0; i < b->count; i++) {
+        float w0 = lambda[i][0] * t->inv_w[0], w1 = lambda[i][1] * t->inv_w[1],
+              w2 = lambda[i][2] * t->inv_w[2];
+        float inv_q = 1.0f / (w0 + w1 + w2);
+        persp[i][0] = w0 * inv_q;
+        persp[i][1] = w1 * inv_q;
+        persp[i][2] = w2 * inv_q;
+    }
+    for (int k = 0; k < p->varying_count; k++) {
+        float v0 = t->varyings[0][k], v1 = t->varyings[1][k], v2 = t->varyings[2][k];
+        float *out = b->varying[k];
+        switch (p->interp[k]) {
+        case LUM_INTERP_FLAT:
+            for (int i = 0; i < b->count; i++)
+                out[i] = t->provoking[k];
+            break;
+        case LUM_INTERP_NOPERSPECTIVE:
+            for (int i = 0; i < b->count; i++)
+                out[i] = lambda[i][0] * v0 + lambda[i][1] * v1 + lambda[i][2] * v2;
+            break;
+        default:
+            for (int i = 0; i < b->count; i++)
+                out[i] = persp[i][0] * v0 + persp[i][1] * v1 + persp[i][2] * v2;
+            break;
+        }
+    }
+}
+
+/* Depth-test the covered pixels of one block, then shade the survivors as one batch. */
+static void shade_block(lum_framebuffer *fb, const lum_setup_triangle *t, const lum_program *p,
+                        lum_depth_state depth, int bx, int by, block_mask covered,
+                        lum_stats *stats)
+{
+    lum_fragment_batch batch;
+    float lambda[LUM_FRAGMENT_BATCH][3];
+    batch.count = 0;
+    batch.front_facing = t->front_facing;
+    for (int bit = 0; bit < BLOCK * BLOCK; bit++) {
+        if (!(covered >> bit & 1))
+            continue;
+        int x = bx + bit % BLOCK, y = by + bit / BLOCK;
+        float *l = lambda[batch.count];
+        barycentrics(t, x, y, l);
+        /* Depth is linear in screen space: z = sum lambda_k z_k (GL 2.1 section 3.5.1). */
+        float z = l[0] * t->z[0] + l[1] * t->z[1] + l[2] * t->z[2];
+        z = z < 0.0f ? 0.0f : z > 1.0f ? 1.0f : z;
+        float *stored = &fb->depth[(size_t)y * fb->width + x];
+        if (depth.depth_test && !(z < *stored))
+            continue;
+        if (depth.depth_write)
+            *stored = z;
+        batch.x[batch.count] = x;
+        batch.y[batch.count] = y;
+        batch.depth[batch.count] = z;
+        batch.count++;
+    }
+    stats->fragments_passed_depth += batch.count;
+    if (batch.count == 0)
+        return;
+    interpolate_varyings(t, p, &batch, lambda);
+    lum_vec4 color[LUM_FRAGMENT_BATCH];
+    p->fragment(p->uniforms, &batch, color);
+    for (int i = 0; i < batch.count; i++)
+        lum_framebuffer_store(fb, batch.x[i], batch.y[i], color[i]);
+}
+
+void lum_raster_triangle(lum_framebuffer *fb, const lum_setup_triangle *t, const lum_program *p,
+                         lum_depth_state depth, lum_stats *stats)
+{
+    stats->triangles_rasterized++;
+    int bx0 = t->min_x & ~(BLOCK - 1), by0 = t->min_y & ~(BLOCK - 1);
+    for (int by = by0; by <= t->max_y; by += BLOCK)
+        for (int bx = bx0; bx <= t->max_x; bx += BLOCK) {
+            stats->blocks_visited++;
+            block_mask m = t->mode == LUM_RASTER_FIXED ? coverage_fixed(t, bx, by, stats)
+                                                       : coverage_float(t, bx, by);
+            if (!m)
+                continue;
+            stats->fragments_covered += __builtin_popcountll(m);
+            shade_block(fb, t, p, depth, bx, by, m, stats);
+        }
+}
