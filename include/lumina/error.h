@@ -14,7 +14,7 @@
 enum { LUM_EXIT_OK = 0, LUM_EXIT_FAILURE = 1, LUM_EXIT_BAD_INPUT = 2 };
 
 typedef struct {
-    char file[512];     /* the file as the user named it; empty if none */
+    char file[1024];    /* the file as the user named it; empty if none */
     int line, column;   /* 1-based; 0 when the error has no position */
     int status;         /* LUM_EXIT_BAD_INPUT or LUM_EXIT_FAILURE */
     char message[512];  /* what is wrong, without the "lumina: FILE:LINE:COL: " prefix */
