@@ -1,0 +1,252 @@
+/* cli.c: the `lumina` command: parse the command line, load the scene, apply the overrides
+ * (which beat the scene file), render, write the PNG. Exit status 0 on success, 2 for bad
+ * usage or input, 1 for anything else; every message is one line on stderr. */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "lumina/image.h"
+#include "lumina/render.h"
+#include "lumina/scene.h"
+#include "lumina/suggest.h"
+
+#define LUMINA_VERSION "0.1.0"
+
+static const char USAGE[] =
+    "usage: lumina render SCENE.scene [-o OUT.png] [options]\n"
+    "       lumina --help | --version\n"
+    "\n"
+    "lumina renders a lit 3D scene to PNG on the CPU: a hand-written rasterizer with the\n"
+    "OpenGL fixed-function Phong lighting equation. See `lumina render --help`.\n";
+
+static const char RENDER_USAGE[] =
+    "usage: lumina render SCENE.scene [-o OUT.png] [options]\n"
+    "\n"
+    "Renders SCENE.scene to OUT.png (default: out/<scene name>.png). The options beat the\n"
+    "scene file:\n"
+    "  -o, --output FILE         where to write the PNG (written to a temporary file, then\n"
+    "                            renamed: a failed run never leaves a partial image)\n"
+    "  --shading flat|gouraud|phong   per face (provoking vertex), per vertex, per fragment\n"
+    "  --normals face|vertex     one normal per face, or the mesh's smooth vertex normals\n"
+    "  --specular phong|blinn    R.V (the lecture) or N.H (OpenGL fixed function)\n"
+    "  --size WxH                image size in pixels (1..16384 each)\n"
+    "  --raster fixed|float      exact fixed-point edge functions, or float for comparison\n"
+    "  --subpixel-bits N         fixed-point sub-pixel precision, 1..8 (default 8)\n"
+    "  -h, --help                this help\n"
+    "\n"
+    "Exit status: 0 success, 2 bad usage or input, 1 other failure.\n";
+
+typedef struct {
+    const char *scene_path;
+    const char *output;
+    int shading, normals, specular, raster; /* -1: as the scene says */
+    int width, height;                      /* 0: as the scene says */
+    int subpixel_bits;                      /* 0: as the scene says */
+} render_args;
+
+static int usage_error(const char *fmt, const char *a, const char *b)
+{
+    fprintf(stderr, "lumina: ");
+    fprintf(stderr, fmt, a, b);
+    fprintf(stderr, "\n(see `lumina render --help`)\n");
+    return LUM_EXIT_BAD_INPUT;
+}
+
+/* The index of `value` among `choices`, or -1 after printing what is wrong. */
+static int parse_choice(const char *option, const char *value, const char *const *choices, int n)
+{
+    for (int i = 0; i < n; i++)
+        if (strcmp(value, choices[i]) == 0)
+            return i;
+    const char *near = lum_suggest(value, choices, n);
+    if (near)
+        fprintf(stderr, "lumina: %s: unknown value '%s'; did you mean '%s'?\n", option, value, near);
+    else
+        fprintf(stderr, "lumina: %s: unknown value '%s'\n", option, value);
+    return -1;
+}
+
+static bool parse_int(const char *s, int lo, int hi, int *out)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (errno || end == s || *end || v < lo || v > hi)
+        return false;
+    *out = (int)v;
+    return true;
+}
+
+static bool parse_size(const char *s, int *w, int *h)
+{
+    char buf[64];
+    const char *x = strchr(s, 'x');
+    if (!x || (size_t)(x - s) >= sizeof buf)
+        return false;
+    memcpy(buf, s, (size_t)(x - s));
+    buf[x - s] = '\0';
+    return parse_int(buf, 1, LUM_MAX_IMAGE_SIZE, w) && parse_int(x + 1, 1, LUM_MAX_IMAGE_SIZE, h);
+}
+
+static const char *const OPTIONS[] = {"--output", "--shading", "--normals", "--specular",
+                                      "--size",   "--raster",  "--subpixel-bits", "--help"};
+static const char *const SHADINGS[] = {"flat", "gouraud", "phong"};
+static const char *const NORMALS[] = {"face", "vertex"};
+static const char *const SPECULARS[] = {"phong", "blinn"};
+static const char *const RASTERS[] = {"fixed", "float"};
+#define COUNT(a) ((int)(sizeof(a) / sizeof((a)[0])))
+
+/* Returns -1 to go on, or the exit status. */
+static int parse_render_args(int argc, char **argv, render_args *a)
+{
+    *a = (render_args){.shading = -1, .normals = -1, .specular = -1, .raster = -1};
+    for (int i = 0; i < argc; i++) {
+        const char *arg = argv[i];
+        if (strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0) {
+            fputs(RENDER_USAGE, stdout);
+            return LUM_EXIT_OK;
+        }
+        if (arg[0] != '-' || arg[1] == '\0') {
+            if (a->scene_path)
+                return usage_error("unexpected argument '%s' (the scene is '%s')", arg,
+                                   a->scene_path);
+            a->scene_path = arg;
+            continue;
+        }
+        bool is_output = strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0;
+        int known = is_output ? 0 : -1;
+        for (int k = 1; k < COUNT(OPTIONS) - 1 && known < 0; k++)
+            if (strcmp(arg, OPTIONS[k]) == 0)
+                known = k;
+        if (known < 0) {
+            const char *near = lum_suggest(arg, OPTIONS, COUNT(OPTIONS));
+            return near ? usage_error("unknown option '%s'; did you mean '%s'?", arg, near)
+                        : usage_error("unknown option '%s'%s", arg, "");
+        }
+        if (i + 1 >= argc)
+            return usage_error("%s needs a value%s", arg, "");
+        const char *value = argv[++i];
+        switch (known) {
+        case 0: a->output = value; break;
+        case 1: a->shading = parse_choice(arg, value, SHADINGS, COUNT(SHADINGS)); break;
+        case 2: a->normals = parse_choice(arg, value, NORMALS, COUNT(NORMALS)); break;
+        case 3: a->specular = parse_choice(arg, value, SPECULARS, COUNT(SPECULARS)); break;
+        case 4:
+            if (!parse_size(value, &a->width, &a->height))
+                return usage_error("--size: '%s' is not WxH with each in 1..16384%s", value, "");
+            break;
+        case 5: a->raster = parse_choice(arg, value, RASTERS, COUNT(RASTERS)); break;
+        case 6:
+            if (!parse_int(value, LUM_SUBPIXEL_BITS_MIN, LUM_SUBPIXEL_BITS_MAX, &a->subpixel_bits))
+                return usage_error("--subpixel-bits: '%s' is not a whole number in 1..8%s", value,
+                                   "");
+            break;
+        }
+        if ((known == 1 && a->shading < 0) || (known == 2 && a->normals < 0) ||
+            (known == 3 && a->specular < 0) || (known == 5 && a->raster < 0))
+            return LUM_EXIT_BAD_INPUT;
+    }
+    if (!a->scene_path)
+        return usage_error("render needs a scene file%s%s", "", "");
+    return -1;
+}
+
+static void apply_overrides(const render_args *a, lum_scene *s)
+{
+    if (a->shading >= 0) s->options.shading = (lum_shading)a->shading;
+    if (a->normals >= 0) s->options.normals = (lum_normals)a->normals;
+    if (a->raster >= 0) s->options.raster = (lum_raster_mode)a->raster;
+    if (a->specular >= 0) s->light_model.specular_model = (lum_specular_model)a->specular;
+    if (a->subpixel_bits > 0) s->options.subpixel_bits = a->subpixel_bits;
+    if (a->width > 0) {
+        s->width = a->width;
+        s->height = a->height;
+    }
+}
+
+/* out/<scene file name without its extension>.png */
+static char *default_output_path(const char *scene_path)
+{
+    const char *base = strrchr(scene_path, '/');
+    base = base ? base + 1 : scene_path;
+    size_t n = strlen(base);
+    const char *dot = strrchr(base, '.');
+    if (dot && dot != base)
+        n = (size_t)(dot - base);
+    char *out = malloc(n + sizeof "out/.png");
+    if (out)
+        snprintf(out, n + sizeof "out/.png", "out/%.*s.png", (int)n, base);
+    return out;
+}
+
+static int report(const lum_error *err)
+{
+    char line[2048];
+    lum_error_format(err, line, sizeof line);
+    fprintf(stderr, "lumina: %s\n", line);
+    return err->status ? err->status : LUM_EXIT_FAILURE;
+}
+
+static int command_render(int argc, char **argv)
+{
+    render_args a;
+    int status = parse_render_args(argc, argv, &a);
+    if (status >= 0)
+        return status;
+
+    lum_error err = {0};
+    lum_scene scene;
+    if (!lum_scene_load(a.scene_path, &scene, &err))
+        return report(&err);
+    apply_overrides(&a, &scene);
+
+    char *default_output = NULL;
+    const char *output = a.output;
+    if (!output) {
+        if (!(default_output = default_output_path(a.scene_path))) {
+            lum_scene_free(&scene);
+            return report(&(lum_error){.status = LUM_EXIT_FAILURE, .message = "out of memory"});
+        }
+        mkdir("out", 0755); /* the default folder; an error shows when the PNG is written */
+        output = default_output;
+    }
+
+    lum_framebuffer fb;
+    bool ok = lum_render_scene(&scene, &fb, NULL, &err);
+    int channels = scene.background.w < 1.0f ? 4 : 3;
+    if (ok)
+        ok = lum_png_write(output, fb.width, fb.height, fb.rgba, channels, &err);
+    lum_framebuffer_free(&fb);
+    lum_scene_free(&scene);
+    free(default_output);
+    return ok ? LUM_EXIT_OK : report(&err);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        fputs(USAGE, stderr);
+        return LUM_EXIT_BAD_INPUT;
+    }
+    const char *cmd = argv[1];
+    if (strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0 || strcmp(cmd, "help") == 0) {
+        fputs(USAGE, stdout);
+        return LUM_EXIT_OK;
+    }
+    if (strcmp(cmd, "--version") == 0) {
+        printf("lumina %s\n", LUMINA_VERSION);
+        return LUM_EXIT_OK;
+    }
+    if (strcmp(cmd, "render") == 0)
+        return command_render(argc - 2, argv + 2);
+    static const char *const COMMANDS[] = {"render", "--help", "--version"};
+    const char *near = lum_suggest(cmd, COMMANDS, COUNT(COMMANDS));
+    if (near)
+        fprintf(stderr, "lumina: unknown command '%s'; did you mean '%s'?\n", cmd, near);
+    else
+        fprintf(stderr, "lumina: unknown command '%s'\n%s", cmd, USAGE);
+    return LUM_EXIT_BAD_INPUT;
+}

@@ -1,0 +1,196 @@
+/* render.c: from a parsed scene to a finished framebuffer, one draw call per object (and
+ * per material of an OBJ file). */
+#include "lumina/render.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+lum_mat4 lum_scene_view_matrix(const lum_scene *scene)
+{
+    const lum_camera *c = &scene->camera;
+    return lum_mat4_look_at(c->eye, c->target, c->up);
+}
+
+lum_mat4 lum_scene_projection_matrix(const lum_scene *scene)
+{
+    const lum_camera *c = &scene->camera;
+    if (c->projection == LUM_PROJECTION_ORTHOGRAPHIC)
+        return lum_mat4_ortho(c->left, c->right, c->bottom, c->top, c->near, c->far);
+    return lum_mat4_perspective(c->fovy_deg, (float)scene->width / (float)scene->height, c->near,
+                                c->far);
+}
+
+/* A light given in world space moves with the camera: its position (a point or, with w = 0,
+ * a direction) and spot direction are multiplied by the view matrix, as glLightfv does with
+ * the model-view matrix current when it is called after gluLookAt. */
+static lum_light light_in_eye_space(const lum_scene_light *sl, const lum_mat4 *view)
+{
+    lum_light l = sl->light;
+    if (sl->space == LUM_SPACE_WORLD) {
+        l.position = lum_mat4_mul_vec4(view, l.position);
+        l.spot_direction = lum_mat4_mul_direction(view, l.spot_direction);
+    }
+    lum_light_prepare(&l);
+    return l;
+}
+
+static bool build_object_mesh(const lum_scene_object *o, lum_mesh *mesh,
+                              lum_named_material **materials, int *material_count,
+                              lum_error *err)
+{
+    *materials = NULL;
+    *material_count = 0;
+    switch (o->kind) {
+    case LUM_OBJECT_CUBE: return lum_mesh_cube(mesh, o->size, err);
+    case LUM_OBJECT_SPHERE:
+        return lum_mesh_sphere(mesh, o->radius, o->parallels, o->meridians, o->noise,
+                               o->noise_axis, o->seed, err);
+    case LUM_OBJECT_CYLINDER:
+        return lum_mesh_cylinder(mesh, o->radius, o->height, o->segments, o->caps, err);
+    case LUM_OBJECT_CONE: return lum_mesh_cone(mesh, o->radius, o->height, o->segments, o->caps, err);
+    case LUM_OBJECT_PLANE: return lum_mesh_plane(mesh, o->size, o->segments, err);
+    case LUM_OBJECT_OBJ: return lum_obj_load(o->path, mesh, materials, material_count, err);
+    }
+    return lum_fail(err, LUM_EXIT_FAILURE, NULL, o->line, 0, "unknown object kind");
+}
+
+static lum_vertex_in *vertex_inputs(const lum_mesh *mesh)
+{
+    lum_vertex_in *v = malloc((size_t)(mesh->vertex_count > 0 ? mesh->vertex_count : 1) * sizeof *v);
+    if (!v)
+        return NULL;
+    for (int i = 0; i < mesh->vertex_count; i++) {
+        v[i].position = mesh->positions[i];
+        v[i].normal = mesh->normals[i];
+        v[i].color = mesh->colors ? mesh->colors[i] : (lum_vec4){1, 1, 1, 1};
+    }
+    return v;
+}
+
+typedef struct {
+    const lum_scene *scene;
+    lum_framebuffer *fb;
+    lum_stats *stats;
+    lum_mat4 view, projection;
+    const lum_light *lights;
+} frame;
+
+/* The triangles of `mesh` whose OBJ material is `material` (all of them when the mesh has
+ * no per-triangle materials), as an index list the caller frees. */
+static uint32_t *indices_with_material(const lum_mesh *mesh, int material, int *count)
+{
+    uint32_t *out = malloc((size_t)(mesh->triangle_count > 0 ? mesh->triangle_count : 1) * 3 *
+                           sizeof *out);
+    if (!out)
+        return NULL;
+    int n = 0;
+    for (int t = 0; t < mesh->triangle_count; t++) {
+        if (mesh->triangle_material && mesh->triangle_material[t] != material)
+            continue;
+        memcpy(&out[3 * n], &mesh->indices[3 * t], 3 * sizeof *out);
+        n++;
+    }
+    *count = n;
+    return out;
+}
+
+static bool draw_with_material(const frame *f, const lum_scene_object *o, const lum_mesh *mesh,
+                               const lum_vertex_in *vertices, const lum_material *material,
+                               const uint32_t *indices, int triangle_count, lum_error *err)
+{
+    const lum_scene *s = f->scene;
+    lum_lighting_uniforms u = {0};
+    u.transform.modelview = lum_mat4_mul(&f->view, &o->model);
+    u.transform.mvp = lum_mat4_mul(&f->projection, &u.transform.modelview);
+    lum_mat4_normal_matrix(&u.transform.modelview, &u.transform.normal_matrix);
+    u.light_model = s->light_model;
+    u.lights = f->lights;
+    u.light_count = s->light_count;
+    u.material = *material;
+    u.color_material = o->color_material;
+    lum_draw_call call = {
+        .vertices = vertices,
+        .vertex_count = mesh->vertex_count,
+        .indices = indices,
+        .triangle_count = triangle_count,
+        .program = lum_program_lit(s->options.shading, &u),
+        .raster = s->options.raster,
+        .subpixel_bits = s->options.subpixel_bits,
+        .cull = s->options.cull,
+        .finite_far = isfinite(s->camera.far),
+        .depth = {.depth_test = true, .depth_write = true},
+    };
+    return lum_draw(f->fb, &call, f->stats, err);
+}
+
+static bool draw_object(const frame *f, const lum_scene_object *o, lum_error *err)
+{
+    lum_mesh built = {0}, faceted = {0};
+    lum_named_material *obj_materials = NULL;
+    int obj_material_count = 0;
+    lum_vertex_in *vertices = NULL;
+    bool ok = build_object_mesh(o, &built, &obj_materials, &obj_material_count, err);
+    if (!ok && err && !err->file[0]) { /* a shape's error: point at the object's statement */
+        snprintf(err->file, sizeof err->file, "%s", f->scene->source);
+        err->line = o->line;
+    }
+    const lum_mesh *mesh = &built;
+    if (ok && f->scene->options.normals == LUM_NORMALS_FACE) {
+        ok = lum_mesh_with_face_normals(&built, &faceted, err);
+        mesh = &faceted;
+    }
+    if (ok && !(vertices = vertex_inputs(mesh)))
+        ok = lum_fail_oom(err, NULL);
+
+    /* The object's own `material` wins; else each OBJ material draws its own triangles, and
+     * those before any usemtl (group -1) take OpenGL's default material. */
+    lum_material fallback = o->material >= 0 ? f->scene->materials[o->material].material
+                                             : lum_material_default();
+    if (ok && (o->material >= 0 || !mesh->triangle_material)) {
+        ok = draw_with_material(f, o, mesh, vertices, &fallback, mesh->indices,
+                                mesh->triangle_count, err);
+    } else {
+        for (int group = -1; ok && group < obj_material_count; group++) {
+            int count = 0;
+            uint32_t *indices = indices_with_material(mesh, group, &count);
+            const lum_material *m = group < 0 ? &fallback : &obj_materials[group].material;
+            if (!indices)
+                ok = lum_fail_oom(err, NULL);
+            else if (count > 0)
+                ok = draw_with_material(f, o, mesh, vertices, m, indices, count, err);
+            free(indices);
+        }
+    }
+    free(vertices);
+    free(obj_materials);
+    lum_mesh_free(&faceted);
+    lum_mesh_free(&built);
+    return ok;
+}
+
+bool lum_render_scene(const lum_scene *scene, lum_framebuffer *fb, lum_stats *stats,
+                      lum_error *err)
+{
+    lum_stats local = {0};
+    if (!stats)
+        stats = &local;
+    if (!lum_framebuffer_init(fb, scene->width, scene->height, err))
+        return false;
+    lum_framebuffer_clear(fb, scene->background);
+
+    lum_light *lights = malloc((size_t)(scene->light_count > 0 ? scene->light_count : 1) *
+                               sizeof *lights);
+    if (!lights)
+        return lum_fail_oom(err, NULL);
+    frame f = {scene, fb, stats, lum_scene_view_matrix(scene), lum_scene_projection_matrix(scene),
+               lights};
+    for (int i = 0; i < scene->light_count; i++)
+        lights[i] = light_in_eye_space(&scene->lights[i], &f.view);
+
+    bool ok = true;
+    for (int i = 0; ok && i < scene->object_count; i++)
+        ok = draw_object(&f, &scene->objects[i], err);
+    free(lights);
+    return ok;
+}

@@ -1,0 +1,268 @@
+/* test_cli.c: the `lumina` command end to end: exit statuses, the one-line messages, and
+ * that a failed run writes no file and leaves an existing one untouched.
+ *
+ * The binary is the one `make test` built (its path in $LUMINA, default ./lumina); the
+ * tests run from the repository root. Every file in tests/bad/ is a bad input whose first
+ * line says what the message must contain: `# expect: LINE:COL: text`.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+
+#include <dirent.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+static const char *lumina(void)
+{
+    const char *p = getenv("LUMINA");
+    return p && *p ? p : "./lumina";
+}
+
+static char tmpdir[256];
+
+static int setup_tmpdir(void **state)
+{
+    (void)state;
+    snprintf(tmpdir, sizeof tmpdir, "/tmp/lumina-cli-XXXXXX");
+    return mkdtemp(tmpdir) ? 0 : -1;
+}
+
+static int remove_tmpdir(void **state)
+{
+    (void)state;
+    char cmd[512];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
+/* Run lumina with `args` (a shell-quoted string); returns the exit status, stderr in err. */
+static int run(const char *args, char *err, size_t err_size)
+{
+    char cmd[4096], err_path[512];
+    snprintf(err_path, sizeof err_path, "%s/stderr.txt", tmpdir);
+    snprintf(cmd, sizeof cmd, "%s %s >/dev/null 2>'%s' </dev/null", lumina(), args, err_path);
+    int status = system(cmd);
+    FILE *f = fopen(err_path, "r");
+    size_t n = f ? fread(err, 1, err_size - 1, f) : 0;
+    err[n] = '\0';
+    if (f)
+        fclose(f);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}
+
+static bool file_exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0;
+}
+
+static void write_file(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+}
+
+/* The text after "# expect: " on the file's first line. */
+static bool read_expectation(const char *path, char *out, size_t size)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return false;
+    char line[512] = "";
+    bool ok = fgets(line, sizeof line, f) != NULL;
+    fclose(f);
+    const char *tag = strstr(line, "# expect: ");
+    if (!ok || !tag)
+        return false;
+    snprintf(out, size, "%s", tag + strlen("# expect: "));
+    out[strcspn(out, "\r\n")] = '\0';
+    return true;
+}
+
+/* "LINE:COL: text" -> prefix "LINE:COL:" and the text. */
+static void split_expectation(const char *e, char *position, size_t psize, const char **text)
+{
+    const char *second_colon = strchr(e, ':');
+    second_colon = second_colon ? strchr(second_colon + 1, ':') : NULL;
+    size_t n = second_colon ? (size_t)(second_colon - e + 1) : 0;
+    snprintf(position, psize, "%.*s", (int)n, e);
+    *text = second_colon ? second_colon + 2 : e;
+}
+
+/* Every tests/bad/ file ending in .scene: exit 2, one "lumina: FILE:LINE:COL: ..." line with the expected
+ * position and text, and no output file. */
+static void test_bad_scenes(void **state)
+{
+    (void)state;
+    DIR *d = opendir("tests/bad");
+    assert_non_null(d);
+    int checked = 0;
+    struct dirent *e;
+    while ((e = readdir(d))) {
+        size_t len = strlen(e->d_name);
+        if (len < 7 || strcmp(e->d_name + len - 6, ".scene") != 0)
+            continue;
+        char path[512], expect[512], position[64], args[1200], err[4096], out[512], want[600];
+        snprintf(path, sizeof path, "tests/bad/%s", e->d_name);
+        if (!read_expectation(path, expect, sizeof expect))
+            fail_msg("%s has no '# expect:' first line", path);
+        const char *text;
+        split_expectation(expect, position, sizeof position, &text);
+        snprintf(out, sizeof out, "%s/bad.png", tmpdir);
+        snprintf(args, sizeof args, "render '%s' -o '%s'", path, out);
+        int status = run(args, err, sizeof err);
+        snprintf(want, sizeof want, "lumina: %s:%s", path, position);
+        if (status != 2 || strncmp(err, want, strlen(want)) != 0 || !strstr(err, text) ||
+            strchr(err, '\n') != err + strlen(err) - 1)
+            fail_msg("%s: status %d, stderr '%s'; wanted status 2 and one line '%s ... %s'",
+                     path, status, err, want, text);
+        assert_false(file_exists(out));
+        checked++;
+    }
+    closedir(d);
+    assert_true(checked >= 10);
+}
+
+/* Every tests/bad/ file ending in .obj, loaded through a scene naming it: exit 2 with the OBJ's (or its
+ * MTL's) position in the message, and no output file. */
+static void test_bad_obj_files(void **state)
+{
+    (void)state;
+    DIR *d = opendir("tests/bad");
+    assert_non_null(d);
+    char cwd[1024];
+    assert_non_null(getcwd(cwd, sizeof cwd));
+    int checked = 0;
+    struct dirent *e;
+    while ((e = readdir(d))) {
+        size_t len = strlen(e->d_name);
+        if (len < 5 || strcmp(e->d_name + len - 4, ".obj") != 0)
+            continue;
+        char obj[1600], scene[512], text_scene[2048], expect[512], position[64], args[1200],
+            err[4096], out[512];
+        snprintf(obj, sizeof obj, "%s/tests/bad/%s", cwd, e->d_name);
+        if (!read_expectation(obj, expect, sizeof expect))
+            fail_msg("%s has no '# expect:' first line", obj);
+        const char *text;
+        split_expectation(expect, position, sizeof position, &text);
+        snprintf(scene, sizeof scene, "%s/obj.scene", tmpdir);
+        snprintf(text_scene, sizeof text_scene, "object obj {\n  file \"%s\"\n}\n", obj);
+        write_file(scene, text_scene);
+        snprintf(out, sizeof out, "%s/bad.png", tmpdir);
+        snprintf(args, sizeof args, "render '%s' -o '%s'", scene, out);
+        int status = run(args, err, sizeof err);
+        if (strcmp(position, "0:0:") == 0) /* an error of the whole file: no position */
+            snprintf(position, sizeof position, ".obj: ");
+        if (status != 2 || !strstr(err, position) || !strstr(err, text) ||
+            strncmp(err, "lumina: ", 8) != 0)
+            fail_msg("%s: status %d, stderr '%s'; wanted status 2, '%s' and '%s'", obj, status,
+                     err, position, text);
+        assert_false(file_exists(out));
+        checked++;
+    }
+    closedir(d);
+    assert_true(checked >= 5);
+}
+
+/* A failed render leaves an existing output file exactly as it was. */
+static void test_failure_keeps_existing_output(void **state)
+{
+    (void)state;
+    char out[512], args[1200], err[4096];
+    snprintf(out, sizeof out, "%s/keep.png", tmpdir);
+    write_file(out, "old contents");
+    snprintf(args, sizeof args, "render tests/bad/unknown_keyword.scene -o '%s'", out);
+    assert_int_equal(run(args, err, sizeof err), 2);
+    FILE *f = fopen(out, "r");
+    assert_non_null(f);
+    char buf[64] = "";
+    assert_non_null(fgets(buf, sizeof buf, f));
+    fclose(f);
+    assert_string_equal(buf, "old contents");
+}
+
+/* Usage errors exit 2 with one clear line, and suggest the nearest word. */
+static void test_usage_errors(void **state)
+{
+    (void)state;
+    char err[4096];
+    struct { const char *args, *expect; } cases[] = {
+        {"render scenes/none.scene", "none.scene"},
+        {"render", "needs a scene file"},
+        {"rendr x.scene", "did you mean 'render'?"},
+        {"render x.scene --shadng phong", "did you mean '--shading'?"},
+        {"render x.scene --shading phnog", "did you mean 'phong'?"},
+        {"render x.scene --size 100000x100000", "--size"},
+        {"render x.scene --size 0x10", "--size"},
+        {"render x.scene --subpixel-bits 9", "--subpixel-bits"},
+        {"render x.scene --raster", "needs a value"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        int status = run(cases[i].args, err, sizeof err);
+        if (status != 2 || !strstr(err, cases[i].expect) || strncmp(err, "lumina: ", 8) != 0)
+            fail_msg("'lumina %s': status %d, stderr '%s'; wanted 2 and '%s'", cases[i].args,
+                     status, err, cases[i].expect);
+    }
+}
+
+static void test_help_and_version(void **state)
+{
+    (void)state;
+    char err[4096];
+    assert_int_equal(run("--help", err, sizeof err), 0);
+    assert_int_equal(run("render --help", err, sizeof err), 0);
+    assert_int_equal(run("--version", err, sizeof err), 0);
+    assert_string_equal(err, "");
+}
+
+/* A good render writes the PNG (and nothing beside it), with overrides accepted. */
+static void test_render_writes_png(void **state)
+{
+    (void)state;
+    char scene[512], out[512], args[1200], err[4096];
+    snprintf(scene, sizeof scene, "%s/ok.scene", tmpdir);
+    write_file(scene, "size 32 24\nlight {\n  position 0 0 1 0\n}\nobject sphere {\n}\n");
+    snprintf(out, sizeof out, "%s/ok.png", tmpdir);
+    snprintf(args, sizeof args,
+             "render '%s' -o '%s' --shading gouraud --normals face --specular phong "
+             "--size 40x30 --raster float --subpixel-bits 4",
+             scene, out);
+    assert_int_equal(run(args, err, sizeof err), 0);
+    assert_string_equal(err, "");
+    FILE *f = fopen(out, "rb");
+    assert_non_null(f);
+    unsigned char sig[8];
+    assert_int_equal(fread(sig, 1, 8, f), 8);
+    fclose(f);
+    assert_memory_equal(sig, "\x89PNG\r\n\x1a\n", 8);
+    /* no temporary file left beside it */
+    DIR *d = opendir(tmpdir);
+    struct dirent *e;
+    while ((e = readdir(d)))
+        assert_null(strstr(e->d_name, ".tmp-"));
+    closedir(d);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_bad_scenes),
+        cmocka_unit_test(test_bad_obj_files),
+        cmocka_unit_test(test_failure_keeps_existing_output),
+        cmocka_unit_test(test_usage_errors),
+        cmocka_unit_test(test_help_and_version),
+        cmocka_unit_test(test_render_writes_png),
+    };
+    return cmocka_run_group_tests_name("cli", tests, setup_tmpdir, remove_tmpdir);
+}

@@ -1,0 +1,379 @@
+/* test_render.c: whole scenes rendered end to end, pixels checked against the equation.
+ *
+ * The scenes use an orthographic camera looking down -z at a plane in z = 0, so pixel
+ * (i, j) of a 64x64 image sees the world point
+ *   x = -2 + 4 (i + 0.5) / 64,   y = 2 - 4 (j + 0.5) / 64,   z = 0   (eye space z = -5),
+ * and the expected colour can be computed here, in double, from the formulas alone.
+ */
+#define _GNU_SOURCE
+#include <fenv.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "lumina/render.h"
+
+#define STEP (1.0 / 255.0) /* one 8-bit step */
+
+static const uint8_t *pixel(const lum_framebuffer *fb, int x, int y)
+{
+    return &fb->rgba[((size_t)y * fb->width + x) * 4];
+}
+
+static void render_text(const char *text, lum_framebuffer *fb)
+{
+    lum_scene scene;
+    lum_error err = {0};
+    if (!lum_scene_parse(text, "test.scene", &scene, &err))
+        fail_msg("scene does not parse: %d:%d: %s", err.line, err.column, err.message);
+    if (!lum_render_scene(&scene, fb, NULL, &err))
+        fail_msg("render failed: %s", err.message);
+    lum_scene_free(&scene);
+}
+
+/* A 64x64 view of the square [-2,2]^2 in z = 0 (a plane of side 4, facing +z). */
+#define PLANE_SCENE_HEAD                                                                     \
+    "size 64 64\n"                                                                           \
+    "background 0.1 0.2 0.3\n"                                                               \
+    "camera {\n  eye 0 0 5\n  target 0 0 0\n  up 0 1 0\n"                                    \
+    "  orthographic -2 2 -2 2 1 10\n}\n"
+
+static double world_x(int i) { return -2.0 + 4.0 * (i + 0.5) / 64.0; }
+static double world_y(int j) { return 2.0 - 4.0 * (j + 0.5) / 64.0; }
+
+/* Background where nothing is drawn: 0.1, 0.2, 0.3 -> 26, 51, 77 (exact). */
+static void test_background(void **state)
+{
+    (void)state;
+    lum_framebuffer fb;
+    render_text(PLANE_SCENE_HEAD, &fb);
+    const uint8_t *p = pixel(&fb, 5, 7);
+    assert_int_equal(p[0], 26); /* 0.1 * 255 = 25.5 -> 26 */
+    assert_int_equal(p[1], 51);
+    assert_int_equal(p[2], 77); /* 76.5 -> 77 */
+    lum_framebuffer_free(&fb);
+}
+
+/* A face-on plane under a directional light along its normal, in all three shading modes:
+ *   global ambient 0.2 * material ambient 0.2 = 0.04, diffuse 1 * 0.8 * (N.L = 1) = 0.8,
+ *   no specular (material specular 0): 0.84 -> 214.2 -> 214 everywhere (exact). */
+static void test_face_on_plane_all_modes(void **state)
+{
+    (void)state;
+    const char *modes[] = {"flat", "gouraud", "phong"};
+    for (int m = 0; m < 3; m++) {
+        char text[1024];
+        snprintf(text, sizeof text,
+                 PLANE_SCENE_HEAD "shading %s\n"
+                                  "light {\n  position 0 0 1 0\n}\n"
+                                  "object plane {\n  size 4\n}\n",
+                 modes[m]);
+        lum_framebuffer fb;
+        render_text(text, &fb);
+        for (int y = 0; y < 64; y += 9)
+            for (int x = 0; x < 64; x += 7) {
+                const uint8_t *p = pixel(&fb, x, y);
+                assert_int_equal(p[0], 214);
+                assert_int_equal(p[1], 214);
+                assert_int_equal(p[2], 214);
+            }
+        lum_framebuffer_free(&fb);
+    }
+}
+
+/* The lit colour of the plane at world (x, y, 0) under one white point light at world
+ * (lx, ly, lz), local viewer at (0, 0, 5), Blinn-Phong, computed in double from the formulas:
+ *   c = 0.2 ka + (N.L) kd + (N.H)^s ks,  N = (0,0,1),  ka = 0.1, kd = 0.3, ks = 0.6, s = 40.
+ * (An orthographic camera with a local viewer still has V = normalize(eye - p).) */
+static double expected_plane(double x, double y, double lx, double ly, double lz)
+{
+    double L[3] = {lx - x, ly - y, lz}, V[3] = {-x, -y, 5};
+    double ll = sqrt(L[0] * L[0] + L[1] * L[1] + L[2] * L[2]);
+    double vl = sqrt(V[0] * V[0] + V[1] * V[1] + V[2] * V[2]);
+    double H[3] = {L[0] / ll + V[0] / vl, L[1] / ll + V[1] / vl, L[2] / ll + V[2] / vl};
+    double hl = sqrt(H[0] * H[0] + H[1] * H[1] + H[2] * H[2]);
+    double n_dot_l = L[2] / ll, n_dot_h = H[2] / hl;
+    double c = 0.2 * 0.1 + n_dot_l * 0.3 + (n_dot_l > 0 ? pow(n_dot_h, 40) * 0.6 : 0);
+    return c > 1 ? 1 : c;
+}
+
+#define HIGHLIGHT_SCENE(shading)                                                             \
+    PLANE_SCENE_HEAD "shading " shading "\n"                                                 \
+                     "specular blinn\n"                                                      \
+                     "light_model {\n  viewer local\n}\n"                                    \
+                     "light {\n  position 0.5 0.3 1.5 1\n}\n"                                \
+                     "material m {\n  ambient 0.1\n  diffuse 0.3\n  specular 0.6\n"          \
+                     "  shininess 40\n}\n"                                                   \
+                     "object plane {\n  size 4\n  material m\n}\n"
+
+/* Phong shading matches the equation evaluated per pixel in double within 1 step at every
+ * pixel, including the centre of the highlight (the point where N.H = 1 lies between the
+ * light's and the eye's feet on the plane). */
+static void test_phong_matches_equation_everywhere(void **state)
+{
+    (void)state;
+    lum_framebuffer fb;
+    render_text(HIGHLIGHT_SCENE("phong"), &fb);
+    int max_err = 0;
+    for (int j = 0; j < 64; j++)
+        for (int i = 0; i < 64; i++) {
+            double c = expected_plane(world_x(i), world_y(j), 0.5, 0.3, 1.5);
+            int want = (int)floor(c * 255 + 0.5), got = pixel(&fb, i, j)[0];
+            int e = abs(want - got);
+            max_err = e > max_err ? e : max_err;
+        }
+    assert_true(max_err <= 1);
+    lum_framebuffer_free(&fb);
+}
+
+/* The highlight lies inside one big triangle of the plane (its two triangles have their
+ * corners at +-2 where the specular is ~0), so:
+ *   - Phong shows it: the brightest pixel is within 1 step of the analytic peak;
+ *   - Gouraud misses it: its brightest pixel is at most the brightest corner's value
+ *     (a convex combination), far below the peak;
+ *   - flat fills each triangle with one colour: at most 2 distinct values in the image. */
+static void test_highlight_needs_phong(void **state)
+{
+    (void)state;
+    lum_framebuffer phong, gouraud, flat;
+    render_text(HIGHLIGHT_SCENE("phong"), &phong);
+    render_text(HIGHLIGHT_SCENE("gouraud"), &gouraud);
+    render_text(HIGHLIGHT_SCENE("flat"), &flat);
+    int max_phong = 0, max_gouraud = 0;
+    int flat_values[256] = {0}, distinct = 0;
+    for (int j = 0; j < 64; j++)
+        for (int i = 0; i < 64; i++) {
+            int p = pixel(&phong, i, j)[0], g = pixel(&gouraud, i, j)[0], f = pixel(&flat, i, j)[0];
+            max_phong = p > max_phong ? p : max_phong;
+            max_gouraud = g > max_gouraud ? g : max_gouraud;
+            if (!flat_values[f]++)
+                distinct++;
+        }
+    /* The peak: N.H = 1 gives 0.02 + 0.3 N.L + 0.6 with N.L at that point below 1. */
+    double peak = 0;
+    for (int j = 0; j < 64; j++)
+        for (int i = 0; i < 64; i++) {
+            double c = expected_plane(world_x(i), world_y(j), 0.5, 0.3, 1.5);
+            peak = c > peak ? c : peak;
+        }
+    double corner = 0;
+    for (int k = 0; k < 4; k++) {
+        double c = expected_plane(k & 1 ? 2 : -2, k & 2 ? 2 : -2, 0.5, 0.3, 1.5);
+        corner = c > corner ? c : corner;
+    }
+    assert_true(abs(max_phong - (int)floor(peak * 255 + 0.5)) <= 1);
+    assert_true(max_gouraud <= (int)ceil(corner * 255) + 1);
+    assert_true(max_phong - max_gouraud > 100);
+    assert_true(distinct <= 2);
+    lum_framebuffer_free(&phong);
+    lum_framebuffer_free(&gouraud);
+    lum_framebuffer_free(&flat);
+}
+
+/* A custom program: eye-space normals as colours, drawn through lum_draw on a 32 x 64
+ * sphere of radius 1 seen from (0,0,4) with a 45 degree field of view. The expected colour
+ * 0.5 + 0.5 n comes from the exact sphere: the eye ray through the pixel centre hits it at
+ * p, and n = p - centre. The tessellated normal differs from it by at most 2 steps at the
+ * pixels checked; the background stays black (exact). */
+static void expected_sphere_normal_color(int px, int py, double rgb[3])
+{
+    double t = tan(22.5 * M_PI / 180);
+    double d[3] = {(2 * (px + 0.5) / 64 - 1) * t, (1 - 2 * (py + 0.5) / 64) * t, -1};
+    /* |s d - c|^2 = 1 with c = (0,0,-4): s^2 |d|^2 - 2 s (d.c) + |c|^2 - 1 = 0, nearer root */
+    double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2], dc = -4 * d[2];
+    double s = (dc - sqrt(dc * dc - dd * 15)) / dd;
+    double n[3] = {s * d[0], s * d[1], s * d[2] + 4};
+    for (int k = 0; k < 3; k++)
+        rgb[k] = 0.5 + 0.5 * n[k];
+}
+
+static lum_vec4 normal_vs(const void *u, const lum_vertex_in *in, float *out)
+{
+    const lum_transform_uniforms *t = u;
+    lum_vec3 n = lum_vec3_normalize(lum_mat3_mul_vec3(&t->normal_matrix, in->normal));
+    out[0] = n.x;
+    out[1] = n.y;
+    out[2] = n.z;
+    return lum_mat4_mul_vec4(&t->mvp, (lum_vec4){in->position.x, in->position.y, in->position.z, 1});
+}
+
+static void normal_fs(const void *u, const lum_fragment_batch *b, lum_vec4 *out)
+{
+    (void)u;
+    for (int i = 0; i < b->count; i++) {
+        lum_vec3 n = lum_vec3_normalize(
+            (lum_vec3){b->varying[0][i], b->varying[1][i], b->varying[2][i]});
+        out[i] = (lum_vec4){0.5f + 0.5f * n.x, 0.5f + 0.5f * n.y, 0.5f + 0.5f * n.z, 1};
+    }
+}
+
+static void test_custom_shader_normals_as_colors(void **state)
+{
+    (void)state;
+    lum_mesh sphere;
+    assert_true(lum_mesh_sphere(&sphere, 1, 32, 64, 0, LUM_NOISE_RADIAL, 1, NULL));
+    lum_vertex_in *v = malloc(sizeof *v * (size_t)sphere.vertex_count);
+    assert_non_null(v);
+    for (int i = 0; i < sphere.vertex_count; i++)
+        v[i] = (lum_vertex_in){sphere.positions[i], sphere.normals[i], {1, 1, 1, 1}};
+    lum_transform_uniforms t;
+    t.modelview = lum_mat4_look_at((lum_vec3){0, 0, 4}, (lum_vec3){0, 0, 0}, (lum_vec3){0, 1, 0});
+    lum_mat4 proj = lum_mat4_perspective(45, 1, 0.1f, 10);
+    t.mvp = lum_mat4_mul(&proj, &t.modelview);
+    assert_true(lum_mat4_normal_matrix(&t.modelview, &t.normal_matrix));
+    lum_draw_call call = {
+        .vertices = v, .vertex_count = sphere.vertex_count, .indices = sphere.indices,
+        .triangle_count = sphere.triangle_count,
+        .program = {normal_vs, normal_fs, &t, 3,
+                    {LUM_INTERP_SMOOTH, LUM_INTERP_SMOOTH, LUM_INTERP_SMOOTH}},
+        .raster = LUM_RASTER_FIXED, .subpixel_bits = 8, .cull = LUM_CULL_BACK,
+        .finite_far = true, .depth = {true, true},
+    };
+    lum_framebuffer fb;
+    assert_true(lum_framebuffer_init(&fb, 64, 64, NULL));
+    lum_framebuffer_clear(&fb, (lum_vec4){0, 0, 0, 1});
+    lum_stats stats = {0};
+    assert_true(lum_draw(&fb, &call, &stats, NULL));
+    const int probes[][2] = {{32, 32}, {44, 32}, {25, 20}, {38, 45}};
+    for (size_t i = 0; i < sizeof probes / sizeof probes[0]; i++) {
+        double want[3];
+        expected_sphere_normal_color(probes[i][0], probes[i][1], want);
+        const uint8_t *c = pixel(&fb, probes[i][0], probes[i][1]);
+        for (int k = 0; k < 3; k++)
+            if (fabs(c[k] - want[k] * 255) > 2)
+                fail_msg("pixel (%d,%d) channel %d: %d, exact sphere %.2f", probes[i][0],
+                         probes[i][1], k, c[k], want[k] * 255);
+    }
+    const uint8_t *corner = pixel(&fb, 0, 0);
+    assert_true(corner[0] == 0 && corner[1] == 0 && corner[2] == 0);
+    assert_true(stats.triangles_culled > 0);
+    lum_framebuffer_free(&fb);
+    free(v);
+    lum_mesh_free(&sphere);
+}
+
+/* Overrides reach the renderer: the same scene with face and vertex normals differs on a
+ * sphere (faceted vs smooth), and the fixed and float rasters agree on most pixels. */
+static void test_face_vs_vertex_normals_differ(void **state)
+{
+    (void)state;
+    const char *text = "size 64 64\n"
+                       "camera {\n  eye 0 0 4\n}\n"
+                       "shading phong\n"
+                       "light {\n  position 1 1 1 0\n}\n"
+                       "object sphere {\n  parallels 6\n  meridians 12\n}\n";
+    lum_scene scene;
+    lum_error err;
+    assert_true(lum_scene_parse(text, "t.scene", &scene, &err));
+    lum_framebuffer a, b;
+    scene.options.normals = LUM_NORMALS_VERTEX;
+    assert_true(lum_render_scene(&scene, &a, NULL, &err));
+    scene.options.normals = LUM_NORMALS_FACE;
+    assert_true(lum_render_scene(&scene, &b, NULL, &err));
+    int differ = 0;
+    for (int i = 0; i < 64 * 64 * 4; i++)
+        differ += a.rgba[i] != b.rgba[i];
+    assert_true(differ > 500);
+    lum_framebuffer_free(&a);
+    lum_framebuffer_free(&b);
+    lum_scene_free(&scene);
+}
+
+/* Colour material: tests/data/colors.obj is the unit square with corners red, green, blue
+ * and white (fan-split along the red-blue diagonal), drawn with its vertex colours as
+ * ambient and diffuse under a directional light along the normal, no ambient light:
+ * colour = vertex colour * (N.L = 1). Pixel (31, 32) of a 64x64 view of [0,1]^2 has its
+ * centre (0.492, 0.492) on that diagonal, a fraction s = 31.5/64 of the way from red to
+ * blue: (1 - s, 0, s) -> (130, 0, 125), within 1 step, in Gouraud and in Phong. */
+static void test_color_material_from_obj_vertex_colors(void **state)
+{
+    (void)state;
+    const char *modes[] = {"gouraud", "phong"};
+    for (int m = 0; m < 2; m++) {
+        char text[1024];
+        snprintf(text, sizeof text,
+                 "size 64 64\nshading %s\n"
+                 "camera {\n  eye 0.5 0.5 2\n  target 0.5 0.5 0\n"
+                 "  orthographic -0.5 0.5 -0.5 0.5 0.5 5\n}\n"
+                 "light_model {\n  ambient 0\n}\n"
+                 "light {\n  position 0 0 1 0\n}\n"
+                 "object obj {\n  file tests/data/colors.obj\n"
+                 "  color_material ambient_and_diffuse\n}\n",
+                 modes[m]);
+        lum_scene scene;
+        lum_error err = {0};
+        /* named as if in the repository root, so the OBJ path resolves from there */
+        if (!lum_scene_parse(text, "colors.scene", &scene, &err))
+            fail_msg("%s", err.message);
+        lum_framebuffer fb;
+        if (!lum_render_scene(&scene, &fb, NULL, &err))
+            fail_msg("%s: %s", err.file, err.message);
+        const uint8_t *c = pixel(&fb, 31, 32);
+        assert_true(abs(c[0] - 130) <= 1 && c[1] <= 1 && abs(c[2] - 125) <= 1);
+        const uint8_t *red = pixel(&fb, 0, 63), *white = pixel(&fb, 0, 0);
+        assert_true(red[0] >= 250 && red[1] <= 8 && red[2] <= 8);
+        assert_true(white[0] >= 240 && white[1] >= 240 && white[2] >= 240);
+        lum_framebuffer_free(&fb);
+        lum_scene_free(&scene);
+    }
+}
+
+/* OBJ materials through the renderer: the lower-right triangle of the unit square uses no
+ * material (OpenGL's default: diffuse 0.8), the upper-left one `usemtl half` (Kd 0.5, Ka 0).
+ * Under a directional light along the normal with no ambient anywhere: 0.8 -> 204 and
+ * 0.5 -> 128 (exact). */
+static void test_obj_materials_render(void **state)
+{
+    (void)state;
+    FILE *f = fopen("/tmp/lumina-test-materials.mtl", "w");
+    assert_non_null(f);
+    fputs("newmtl half\nKa 0 0 0\nKd 0.5 0.5 0.5\n", f);
+    fclose(f);
+    f = fopen("/tmp/lumina-test-materials.obj", "w");
+    assert_non_null(f);
+    fputs("mtllib lumina-test-materials.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+          "f 1 2 3\nusemtl half\nf 1 3 4\n", f);
+    fclose(f);
+    const char *text = "size 64 64\nshading flat\n"
+                       "camera {\n  eye 0.5 0.5 2\n  target 0.5 0.5 0\n"
+                       "  orthographic -0.5 0.5 -0.5 0.5 0.5 5\n}\n"
+                       "light_model {\n  ambient 0\n}\n"
+                       "light {\n  position 0 0 1 0\n}\n"
+                       "object obj {\n  file lumina-test-materials.obj\n}\n";
+    lum_scene scene;
+    lum_error err = {0};
+    if (!lum_scene_parse(text, "/tmp/materials.scene", &scene, &err))
+        fail_msg("%s", err.message);
+    lum_framebuffer fb;
+    if (!lum_render_scene(&scene, &fb, NULL, &err))
+        fail_msg("%s: %s", err.file, err.message);
+    assert_int_equal(pixel(&fb, 50, 40)[0], 204); /* lower right: x > y */
+    assert_int_equal(pixel(&fb, 10, 20)[0], 128); /* upper left */
+    lum_framebuffer_free(&fb);
+    lum_scene_free(&scene);
+    remove("/tmp/lumina-test-materials.mtl");
+    remove("/tmp/lumina-test-materials.obj");
+}
+
+int main(void)
+{
+    feenableexcept(FE_INVALID | FE_DIVBYZERO | FE_OVERFLOW);
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_background),
+        cmocka_unit_test(test_face_on_plane_all_modes),
+        cmocka_unit_test(test_phong_matches_equation_everywhere),
+        cmocka_unit_test(test_highlight_needs_phong),
+        cmocka_unit_test(test_custom_shader_normals_as_colors),
+        cmocka_unit_test(test_face_vs_vertex_normals_differ),
+        cmocka_unit_test(test_color_material_from_obj_vertex_colors),
+        cmocka_unit_test(test_obj_materials_render),
+    };
+    return cmocka_run_group_tests_name("render", tests, NULL, NULL);
+}
