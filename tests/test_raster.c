@@ -485,7 +485,7 @@ static void test_cull_modes(void **state)
     const double ccw[3][2] = {{0, 0}, {0, 8}, {8, 0}};
     lum_setup_triangle st;
     lum_vertex_in in[3];
-    lum_clip_vertex cv[3];
+    lum_clip_vertex cv[3] = {0};
     for (int k = 0; k < 3; k++) {
         in[k] = window_vertex(ccw[k][0], ccw[k][1], 0.5f, 1, 0, 8, 8);
         cv[k].position = (lum_vec4){in[k].position.x, in[k].position.y, in[k].position.z, 1};
