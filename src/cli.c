@@ -9,6 +9,8 @@
 #include <sys/stat.h>
 
 #include "lumina/image.h"
+#include "lumina/inspect.h"
+#include "lumina/probe.h"
 #include "lumina/render.h"
 #include "lumina/scene.h"
 #include "lumina/suggest.h"
@@ -35,6 +37,17 @@ static const char RENDER_USAGE[] =
     "  --size WxH                image size in pixels (1..16384 each)\n"
     "  --raster fixed|float      exact fixed-point edge functions, or float for comparison\n"
     "  --subpixel-bits N         fixed-point sub-pixel precision, 1..8 (default 8)\n"
+    "\n"
+    "Seeing inside:\n"
+    "  --aov NAME                also write one part of the computation beside the image,\n"
+    "                            as OUT.NAME.png: emission, ambient, diffuse, specular (they\n"
+    "                            add up to the image before clamping), attenuation, spot (one\n"
+    "                            light's factor, see --aov-light), normal, depth (16-bit),\n"
+    "                            overdraw (heat map, scale printed), triangles, wireframe;\n"
+    "                            or all. May be repeated.\n"
+    "  --aov-light N             the light of the attenuation and spot images (default 0)\n"
+    "  --stats                   print what each stage did and the time it took\n"
+    "  --probe X,Y               print every step of pixel (X, Y)'s computation (0,0 = top left)\n"
     "  -h, --help                this help\n"
     "\n"
     "Exit status: 0 success, 2 bad usage or input, 1 other failure.\n";
@@ -45,6 +58,11 @@ typedef struct {
     int shading, normals, specular, raster; /* -1: as the scene says */
     int width, height;                      /* 0: as the scene says */
     int subpixel_bits;                      /* 0: as the scene says */
+    bool aov[LUM_AOV_COUNT];
+    int aov_light;
+    bool stats;
+    bool probe;
+    int probe_x, probe_y;
 } render_args;
 
 static int usage_error(const char *fmt, const char *a, const char *b)
@@ -91,8 +109,23 @@ static bool parse_size(const char *s, int *w, int *h)
     return parse_int(buf, 1, LUM_MAX_IMAGE_SIZE, w) && parse_int(x + 1, 1, LUM_MAX_IMAGE_SIZE, h);
 }
 
+static bool parse_point(const char *s, int *x, int *y)
+{
+    char buf[64];
+    const char *comma = strchr(s, ',');
+    if (!comma || (size_t)(comma - s) >= sizeof buf)
+        return false;
+    memcpy(buf, s, (size_t)(comma - s));
+    buf[comma - s] = '\0';
+    return parse_int(buf, 0, LUM_MAX_IMAGE_SIZE - 1, x) &&
+           parse_int(comma + 1, 0, LUM_MAX_IMAGE_SIZE - 1, y);
+}
+
+/* Options that take a value, in the order of parse_render_args' switch; then the flags. */
 static const char *const OPTIONS[] = {"--output", "--shading", "--normals", "--specular",
-                                      "--size",   "--raster",  "--subpixel-bits", "--help"};
+                                      "--size",   "--raster",  "--subpixel-bits", "--aov",
+                                      "--aov-light", "--probe", "--stats", "--help"};
+enum { FIRST_FLAG = 10 };
 static const char *const SHADINGS[] = {"flat", "gouraud", "phong"};
 static const char *const NORMALS[] = {"face", "vertex"};
 static const char *const SPECULARS[] = {"phong", "blinn"};
@@ -116,9 +149,13 @@ static int parse_render_args(int argc, char **argv, render_args *a)
             a->scene_path = arg;
             continue;
         }
+        if (strcmp(arg, "--stats") == 0) {
+            a->stats = true;
+            continue;
+        }
         bool is_output = strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0;
         int known = is_output ? 0 : -1;
-        for (int k = 1; k < COUNT(OPTIONS) - 1 && known < 0; k++)
+        for (int k = 1; k < FIRST_FLAG && known < 0; k++)
             if (strcmp(arg, OPTIONS[k]) == 0)
                 known = k;
         if (known < 0) {
@@ -143,6 +180,27 @@ static int parse_render_args(int argc, char **argv, render_args *a)
             if (!parse_int(value, LUM_SUBPIXEL_BITS_MIN, LUM_SUBPIXEL_BITS_MAX, &a->subpixel_bits))
                 return usage_error("--subpixel-bits: '%s' is not a whole number in 1..8%s", value,
                                    "");
+            break;
+        case 7:
+            if (strcmp(value, "all") == 0) {
+                for (int k = 0; k < LUM_AOV_COUNT; k++)
+                    a->aov[k] = true;
+            } else {
+                int k = parse_choice(arg, value, LUM_AOV_NAMES, LUM_AOV_COUNT);
+                if (k < 0)
+                    return LUM_EXIT_BAD_INPUT;
+                a->aov[k] = true;
+            }
+            break;
+        case 8:
+            if (!parse_int(value, 0, LUM_MAX_LIGHTS - 1, &a->aov_light))
+                return usage_error("--aov-light: '%s' is not a light number in 0..63%s", value, "");
+            break;
+        case 9:
+            if (!parse_point(value, &a->probe_x, &a->probe_y))
+                return usage_error("--probe: '%s' is not X,Y (a pixel, 0,0 at the top left)%s",
+                                   value, "");
+            a->probe = true;
             break;
         }
         if ((known == 1 && a->shading < 0) || (known == 2 && a->normals < 0) ||
@@ -182,6 +240,39 @@ static char *default_output_path(const char *scene_path)
     return out;
 }
 
+/* OUT.png -> OUT.NAME.png, beside the image. */
+static char *aov_path(const char *output, const char *name)
+{
+    size_t n = strlen(output);
+    if (n >= 4 && strcmp(output + n - 4, ".png") == 0)
+        n -= 4;
+    size_t size = n + strlen(name) + sizeof "..png";
+    char *path = malloc(size);
+    if (path)
+        snprintf(path, size, "%.*s.%s.png", (int)n, output, name);
+    return path;
+}
+
+static void print_stats(const lum_stats *s, const lum_scene *scene)
+{
+    printf("stats for %s (%dx%d):\n", scene->source, scene->width, scene->height);
+    printf("  vertex   %9.3f ms  %ld vertices shaded\n", 1e3 * s->seconds_vertex,
+           s->vertices_shaded);
+    printf("  clip     %9.3f ms  %ld triangles in, %ld non-finite discarded, %ld clipped into %ld"
+           " pieces\n",
+           1e3 * s->seconds_clip, s->triangles_in, s->triangles_discarded_nonfinite,
+           s->triangles_clipped, s->clip_triangles_out);
+    printf("  setup    %9.3f ms  %ld culled, %ld zero area, %ld outside the view\n",
+           1e3 * s->seconds_setup, s->triangles_culled, s->triangles_zero_area,
+           s->triangles_outside);
+    printf("  raster   %9.3f ms  %ld triangles rasterized; blocks: %ld visited, %ld rejected, %ld"
+           " accepted whole (the time includes fragment shading)\n",
+           1e3 * s->seconds_raster, s->triangles_rasterized, s->blocks_visited,
+           s->blocks_rejected, s->blocks_accepted_whole);
+    printf("  fragment              %ld covered, %ld passed the depth test, %ld shaded\n",
+           s->fragments_covered, s->fragments_passed_depth, s->fragments_passed_depth);
+}
+
 static int report(const lum_error *err)
 {
     char line[2048];
@@ -214,12 +305,32 @@ static int command_render(int argc, char **argv)
         output = default_output;
     }
 
-    lum_framebuffer fb;
-    bool ok = lum_render_scene(&scene, &fb, NULL, &err);
+    bool ok = true;
+    if (a.probe && (a.probe_x >= scene.width || a.probe_y >= scene.height))
+        ok = lum_fail(&err, LUM_EXIT_BAD_INPUT, NULL, 0, 0, "--probe %d,%d is outside the %dx%d image",
+                      a.probe_x, a.probe_y, scene.width, scene.height);
+
+    lum_framebuffer fb = {0};
+    lum_stats stats = {0};
+    lum_render_request request = {.output = LUM_OUTPUT_COLOR, .measure_time = a.stats};
+    if (ok)
+        ok = lum_render_scene_with(&scene, &request, &fb, &stats, &err);
     int channels = scene.background.w < 1.0f ? 4 : 3;
     if (ok)
         ok = lum_png_write(output, fb.width, fb.height, fb.rgba, channels, &err);
     lum_framebuffer_free(&fb);
+    if (ok && a.stats)
+        print_stats(&stats, &scene);
+    for (int k = 0; ok && k < LUM_AOV_COUNT; k++) {
+        if (!a.aov[k])
+            continue;
+        char *path = aov_path(output, lum_aov_name((lum_aov)k));
+        ok = path ? lum_aov_write(&scene, (lum_aov)k, a.aov_light, path, stdout, &err)
+                  : lum_fail_oom(&err, NULL);
+        free(path);
+    }
+    if (ok && a.probe)
+        ok = lum_probe_pixel(&scene, a.probe_x, a.probe_y, stdout, &err);
     lum_scene_free(&scene);
     free(default_output);
     return ok ? LUM_EXIT_OK : report(&err);

@@ -1,14 +1,26 @@
 /* draw.c: one draw call through the pipeline: vertex shading, then per triangle clipping,
  * setup and rasterization. The provoking vertex of every piece a clipped triangle makes is
  * the original triangle's last vertex (GL_LAST_VERTEX_CONVENTION). */
+#define _POSIX_C_SOURCE 199309L
 #include "lumina/raster.h"
 
 #include <stdlib.h>
+#include <time.h>
 
 static bool clip_position_is_finite(const lum_clip_vertex *v)
 {
     return isfinite(v->position.x) && isfinite(v->position.y) && isfinite(v->position.z) &&
            isfinite(v->position.w);
+}
+
+/* Seconds on the monotonic clock, for --stats; only read when the call measures time. */
+static double now(bool measure)
+{
+    if (!measure)
+        return 0.0;
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 static void count_setup_result(lum_setup_result r, lum_stats *stats)
@@ -23,16 +35,20 @@ static void count_setup_result(lum_setup_result r, lum_stats *stats)
 
 static void draw_piece(lum_framebuffer *fb, const lum_draw_call *call, const lum_clip_vertex *a,
                        const lum_clip_vertex *b, const lum_clip_vertex *c, const float *provoking,
-                       lum_stats *stats)
+                       int triangle_id, lum_stats *stats)
 {
+    double t0 = now(call->measure_time);
     lum_setup_triangle t;
     lum_setup_result r = lum_setup(&t, a, b, c, provoking, fb->width, fb->height, call->raster,
                                    call->subpixel_bits, call->cull);
+    double t1 = now(call->measure_time);
+    stats->seconds_setup += t1 - t0;
     if (r != LUM_SETUP_OK) {
         count_setup_result(r, stats);
         return;
     }
-    lum_raster_triangle(fb, &t, &call->program, call->depth, stats);
+    lum_raster_triangle(fb, &t, &call->program, call->depth, triangle_id, call->hooks, stats);
+    stats->seconds_raster += now(call->measure_time) - t1;
 }
 
 bool lum_draw(lum_framebuffer *fb, const lum_draw_call *call, lum_stats *stats, lum_error *err)
@@ -41,7 +57,9 @@ bool lum_draw(lum_framebuffer *fb, const lum_draw_call *call, lum_stats *stats, 
                                      sizeof *shaded);
     if (!shaded)
         return lum_fail_oom(err, NULL);
+    double t0 = now(call->measure_time);
     lum_shade_vertices(&call->program, call->vertices, call->vertex_count, shaded);
+    stats->seconds_vertex += now(call->measure_time) - t0;
     stats->vertices_shaded += call->vertex_count;
 
     lum_clip_planes planes = lum_clip_planes_for_viewport(fb->width, fb->height, call->finite_far);
@@ -57,23 +75,25 @@ bool lum_draw(lum_framebuffer *fb, const lum_draw_call *call, lum_stats *stats, 
             stats->triangles_discarded_nonfinite++;
             continue;
         }
+        double t1 = now(call->measure_time);
         lum_clip_vertex poly[LUM_CLIP_MAX_VERTICES];
         bool clipped;
         int n = lum_clip_triangle(v, &planes, call->program.varying_count, poly, &clipped);
+        stats->seconds_clip += now(call->measure_time) - t1;
         if (n < 3) {
             stats->triangles_outside++;
             continue;
         }
         const float *provoking = v[2]->varyings;
         if (!clipped) {
-            draw_piece(fb, call, v[0], v[1], v[2], provoking, stats);
+            draw_piece(fb, call, v[0], v[1], v[2], provoking, i, stats);
             continue;
         }
         stats->triangles_clipped++;
         /* The clipped polygon is convex: a fan from its first vertex covers it exactly. */
         for (int k = 1; k + 1 < n; k++) {
             stats->clip_triangles_out++;
-            draw_piece(fb, call, &poly[0], &poly[k], &poly[k + 1], provoking, stats);
+            draw_piece(fb, call, &poly[0], &poly[k], &poly[k + 1], provoking, i, stats);
         }
     }
     free(shaded);

@@ -58,11 +58,3 @@ void lum_framebuffer_clear(lum_framebuffer *fb, lum_vec4 color)
         fb->depth[i] = 1.0f;
     }
 }
-
-void lum_stats_add(lum_stats *total, const lum_stats *s)
-{
-    long *t = (long *)total;
-    const long *a = (const long *)s;
-    for (size_t i = 0; i < sizeof *s / sizeof(long); i++)
-        t[i] += a[i];
-}

@@ -16,41 +16,40 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-/* libpng reports errors by longjmp; everything the jump crosses is volatile or static. */
-static bool write_png_stream(FILE *f, int width, int height, const uint8_t *rgba, int channels)
+/* An image already in the file's pixel layout: rows of `row_bytes` bytes, top to bottom
+ * (16-bit samples big-endian, as PNG stores them). */
+typedef struct {
+    int width, height;
+    int color_type, bit_depth;
+    const uint8_t *pixels;
+    size_t row_bytes;
+} packed_image;
+
+/* libpng reports errors by longjmp; nothing the jump crosses needs cleaning but the structs. */
+static bool write_png_stream(FILE *f, const packed_image *img)
 {
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
     if (!png)
         return false;
     png_infop info = png_create_info_struct(png);
-    uint8_t *volatile row = NULL;
     if (!info || setjmp(png_jmpbuf(png))) {
-        free(row);
         png_destroy_write_struct(&png, info ? &info : NULL);
         return false;
     }
     png_init_io(png, f);
-    png_set_IHDR(png, info, (png_uint_32)width, (png_uint_32)height, 8,
-                 channels == 4 ? PNG_COLOR_TYPE_RGBA : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
-                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_IHDR(png, info, (png_uint_32)img->width, (png_uint_32)img->height, img->bit_depth,
+                 img->color_type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+                 PNG_FILTER_TYPE_DEFAULT);
     png_write_info(png, info);
-    row = malloc((size_t)width * (size_t)channels);
-    if (!row)
-        png_error(png, "out of memory");
-    for (int y = 0; y < height; y++) {
-        const uint8_t *src = &rgba[(size_t)y * width * 4];
-        for (int x = 0; x < width; x++)
-            memcpy(&row[(size_t)x * channels], &src[(size_t)x * 4], (size_t)channels);
-        png_write_row(png, row);
-    }
+    for (int y = 0; y < img->height; y++)
+        png_write_row(png, img->pixels + (size_t)y * img->row_bytes);
     png_write_end(png, NULL);
-    free(row);
     png_destroy_write_struct(&png, &info);
     return true;
 }
 
-bool lum_png_write(const char *path, int width, int height, const uint8_t *rgba, int channels,
-                   lum_error *err)
+/* Write img to a temporary file beside path, then rename it over path. */
+static bool write_png_atomically(const char *path, const packed_image *img, lum_error *err)
 {
     size_t n = strlen(path);
     char *tmp = malloc(n + sizeof ".tmp-XXXXXX");
@@ -66,7 +65,7 @@ bool lum_png_write(const char *path, int width, int height, const uint8_t *rgba,
     }
     fchmod(fd, 0644); /* mkstemp creates 0600; an image is for everyone to read */
     FILE *f = fdopen(fd, "wb");
-    bool ok = f && write_png_stream(f, width, height, rgba, channels);
+    bool ok = f && write_png_stream(f, img);
     int e = errno;
     if (f) {
         ok = fflush(f) == 0 && ok;
@@ -87,6 +86,39 @@ bool lum_png_write(const char *path, int width, int height, const uint8_t *rgba,
     }
     free(tmp);
     return true;
+}
+
+bool lum_png_write(const char *path, int width, int height, const uint8_t *rgba, int channels,
+                   lum_error *err)
+{
+    size_t row_bytes = (size_t)width * (size_t)channels;
+    uint8_t *packed = malloc(row_bytes * (size_t)height);
+    if (!packed)
+        return lum_fail_oom(err, path);
+    for (size_t i = 0; i < (size_t)width * (size_t)height; i++)
+        memcpy(&packed[i * (size_t)channels], &rgba[i * 4], (size_t)channels);
+    packed_image img = {width, height, channels == 4 ? PNG_COLOR_TYPE_RGBA : PNG_COLOR_TYPE_RGB,
+                        8, packed, row_bytes};
+    bool ok = write_png_atomically(path, &img, err);
+    free(packed);
+    return ok;
+}
+
+bool lum_png_write_gray16(const char *path, int width, int height, const uint16_t *gray,
+                          lum_error *err)
+{
+    size_t pixels = (size_t)width * (size_t)height;
+    uint8_t *packed = malloc(pixels * 2);
+    if (!packed)
+        return lum_fail_oom(err, path);
+    for (size_t i = 0; i < pixels; i++) {
+        packed[2 * i] = (uint8_t)(gray[i] >> 8);
+        packed[2 * i + 1] = (uint8_t)(gray[i] & 0xff);
+    }
+    packed_image img = {width, height, PNG_COLOR_TYPE_GRAY, 16, packed, (size_t)width * 2};
+    bool ok = write_png_atomically(path, &img, err);
+    free(packed);
+    return ok;
 }
 
 bool lum_png_read(const char *path, int *width, int *height, uint8_t **rgba, lum_error *err)

@@ -82,8 +82,7 @@ static block_mask coverage_float(const lum_setup_triangle *t, int bx, int by)
     return m;
 }
 
-/* Screen-space barycentric weights of pixel (x, y): lambda_k = E_k(p) / E_k(v_k). */
-static void barycentrics(const lum_setup_triangle *t, int x, int y, float lambda[3])
+void lum_raster_barycentrics(const lum_setup_triangle *t, int x, int y, float lambda[3])
 {
     if (t->mode == LUM_RASTER_FIXED) {
         const int64_t one = (int64_t)1 << t->subpixel_bits;
@@ -102,22 +101,27 @@ static void barycentrics(const lum_setup_triangle *t, int x, int y, float lambda
     }
 }
 
+/* Perspective-correct weights: mu_k = lambda_k q_k / sum_j lambda_j q_j with q_k = 1 / w_k,
+ * so that sum mu_k v_k is the perspective-correct value of a varying (GL 2.1 eq. 3.8). */
+static void perspective_weights(const lum_setup_triangle *t, const float lambda[3], float mu[3])
+{
+    float w0 = lambda[0] * t->inv_w[0], w1 = lambda[1] * t->inv_w[1], w2 = lambda[2] * t->inv_w[2];
+    float inv_q = 1.0f / (w0 + w1 + w2);
+    mu[0] = w0 * inv_q;
+    mu[1] = w1 * inv_q;
+    mu[2] = w2 * inv_q;
+}
+
 /* Fill the batch's varyings from the weights of its fragments:
- *   smooth:        v = sum lambda_k q_k v_k / sum lambda_k q_k  with q_k = 1 / w_k
+ *   smooth:        v = sum mu_k v_k        (perspective-correct)
  *   noperspective: v = sum lambda_k v_k
  *   flat:          v = the provoking vertex's value */
 static void interpolate_varyings(const lum_setup_triangle *t, const lum_program *p,
                                  lum_fragment_batch *b, float lambda[][3])
 {
     float persp[LUM_FRAGMENT_BATCH][3];
-    for (int i = 0; i < b->count; i++) {
-        float w0 = lambda[i][0] * t->inv_w[0], w1 = lambda[i][1] * t->inv_w[1],
-              w2 = lambda[i][2] * t->inv_w[2];
-        float inv_q = 1.0f / (w0 + w1 + w2);
-        persp[i][0] = w0 * inv_q;
-        persp[i][1] = w1 * inv_q;
-        persp[i][2] = w2 * inv_q;
-    }
+    for (int i = 0; i < b->count; i++)
+        perspective_weights(t, lambda[i], persp[i]);
     for (int k = 0; k < p->varying_count; k++) {
         float v0 = t->varyings[0][k], v1 = t->varyings[1][k], v2 = t->varyings[2][k];
         float *out = b->varying[k];
@@ -138,11 +142,23 @@ static void interpolate_varyings(const lum_setup_triangle *t, const lum_program 
     }
 }
 
-/* Depth-test the covered pixels of one block, then shade the survivors as one batch. */
-static void shade_block(lum_framebuffer *fb, const lum_setup_triangle *t, const lum_program *p,
-                        lum_depth_state depth, int bx, int by, block_mask covered,
-                        lum_stats *stats)
+void lum_raster_interpolate(const lum_setup_triangle *t, const lum_program *p,
+                            const float lambda[3], float out[LUM_MAX_VARYINGS])
 {
+    lum_fragment_batch one;
+    float l[1][3] = {{lambda[0], lambda[1], lambda[2]}};
+    one.count = 1;
+    interpolate_varyings(t, p, &one, l);
+    for (int k = 0; k < p->varying_count; k++)
+        out[k] = one.varying[k][0];
+}
+
+/* Depth-test the covered pixels of one block, then shade the survivors as one batch. */
+static block_mask shade_block(lum_framebuffer *fb, const lum_setup_triangle *t,
+                              const lum_program *p, lum_depth_state depth, int bx, int by,
+                              block_mask covered, lum_stats *stats)
+{
+    block_mask passed = 0;
     lum_fragment_batch batch;
     float lambda[LUM_FRAGMENT_BATCH][3];
     batch.count = 0;
@@ -152,7 +168,7 @@ static void shade_block(lum_framebuffer *fb, const lum_setup_triangle *t, const 
             continue;
         int x = bx + bit % BLOCK, y = by + bit / BLOCK;
         float *l = lambda[batch.count];
-        barycentrics(t, x, y, l);
+        lum_raster_barycentrics(t, x, y, l);
         /* Depth is linear in screen space: z = sum lambda_k z_k (GL 2.1 section 3.5.1). */
         float z = l[0] * t->z[0] + l[1] * t->z[1] + l[2] * t->z[2];
         z = z < 0.0f ? 0.0f : z > 1.0f ? 1.0f : z;
@@ -161,6 +177,7 @@ static void shade_block(lum_framebuffer *fb, const lum_setup_triangle *t, const 
             continue;
         if (depth.depth_write)
             *stored = z;
+        passed |= (block_mask)1 << bit;
         batch.x[batch.count] = x;
         batch.y[batch.count] = y;
         batch.depth[batch.count] = z;
@@ -168,18 +185,22 @@ static void shade_block(lum_framebuffer *fb, const lum_setup_triangle *t, const 
     }
     stats->fragments_passed_depth += batch.count;
     if (batch.count == 0)
-        return;
+        return 0;
     interpolate_varyings(t, p, &batch, lambda);
     lum_vec4 color[LUM_FRAGMENT_BATCH];
     p->fragment(p->uniforms, &batch, color);
     for (int i = 0; i < batch.count; i++)
         lum_framebuffer_store(fb, batch.x[i], batch.y[i], color[i]);
+    return passed;
 }
 
 void lum_raster_triangle(lum_framebuffer *fb, const lum_setup_triangle *t, const lum_program *p,
-                         lum_depth_state depth, lum_stats *stats)
+                         lum_depth_state depth, int triangle_id, const lum_raster_hooks *hooks,
+                         lum_stats *stats)
 {
     stats->triangles_rasterized++;
+    if (hooks && hooks->triangle)
+        hooks->triangle(hooks->ctx, t, triangle_id);
     int bx0 = t->min_x & ~(BLOCK - 1), by0 = t->min_y & ~(BLOCK - 1);
     for (int by = by0; by <= t->max_y; by += BLOCK)
         for (int bx = bx0; bx <= t->max_x; bx += BLOCK) {
@@ -189,6 +210,8 @@ void lum_raster_triangle(lum_framebuffer *fb, const lum_setup_triangle *t, const
             if (!m)
                 continue;
             stats->fragments_covered += __builtin_popcountll(m);
-            shade_block(fb, t, p, depth, bx, by, m, stats);
+            block_mask passed = shade_block(fb, t, p, depth, bx, by, m, stats);
+            if (hooks && hooks->block)
+                hooks->block(hooks->ctx, t, p, triangle_id, bx, by, m, passed);
         }
 }

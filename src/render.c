@@ -70,10 +70,12 @@ static lum_vertex_in *vertex_inputs(const lum_mesh *mesh)
 
 typedef struct {
     const lum_scene *scene;
+    const lum_render_request *request;
     lum_framebuffer *fb;
     lum_stats *stats;
     lum_mat4 view, projection;
     const lum_light *lights;
+    int object_index;
 } frame;
 
 /* The triangles of `mesh` whose OBJ material is `material` (all of them when the mesh has
@@ -109,6 +111,8 @@ static bool draw_with_material(const frame *f, const lum_scene_object *o, const 
     u.light_count = s->light_count;
     u.material = *material;
     u.color_material = o->color_material;
+    u.output = f->request->output;
+    u.output_light = f->request->output_light;
     lum_draw_call call = {
         .vertices = vertices,
         .vertex_count = mesh->vertex_count,
@@ -120,7 +124,11 @@ static bool draw_with_material(const frame *f, const lum_scene_object *o, const 
         .cull = s->options.cull,
         .finite_far = isfinite(s->camera.far),
         .depth = {.depth_test = true, .depth_write = true},
+        .hooks = f->request->hooks,
+        .measure_time = f->request->measure_time,
     };
+    if (f->request->before_draw)
+        f->request->before_draw(f->request->ctx, f->object_index, &call);
     return lum_draw(f->fb, &call, f->stats, err);
 }
 
@@ -172,6 +180,15 @@ static bool draw_object(const frame *f, const lum_scene_object *o, lum_error *er
 bool lum_render_scene(const lum_scene *scene, lum_framebuffer *fb, lum_stats *stats,
                       lum_error *err)
 {
+    return lum_render_scene_with(scene, NULL, fb, stats, err);
+}
+
+bool lum_render_scene_with(const lum_scene *scene, const lum_render_request *request,
+                           lum_framebuffer *fb, lum_stats *stats, lum_error *err)
+{
+    static const lum_render_request plain = {.output = LUM_OUTPUT_COLOR};
+    if (!request)
+        request = &plain;
     lum_stats local = {0};
     if (!stats)
         stats = &local;
@@ -183,14 +200,16 @@ bool lum_render_scene(const lum_scene *scene, lum_framebuffer *fb, lum_stats *st
                                sizeof *lights);
     if (!lights)
         return lum_fail_oom(err, NULL);
-    frame f = {scene, fb, stats, lum_scene_view_matrix(scene), lum_scene_projection_matrix(scene),
-               lights};
+    frame f = {scene, request, fb, stats, lum_scene_view_matrix(scene),
+               lum_scene_projection_matrix(scene), lights, 0};
     for (int i = 0; i < scene->light_count; i++)
         lights[i] = light_in_eye_space(&scene->lights[i], &f.view);
 
     bool ok = true;
-    for (int i = 0; ok && i < scene->object_count; i++)
+    for (int i = 0; ok && i < scene->object_count; i++) {
+        f.object_index = i;
         ok = draw_object(&f, &scene->objects[i], err);
+    }
     free(lights);
     return ok;
 }

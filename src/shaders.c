@@ -3,12 +3,15 @@
 #include "lumina/shader.h"
 
 /* Varying layout of the per-vertex programs (flat, Gouraud): the lit colour. */
-enum { VERTEX_LIT_R, VERTEX_LIT_G, VERTEX_LIT_B, VERTEX_LIT_A, VERTEX_LIT_COUNT };
-/* Varying layout of the per-fragment program (Phong). */
 enum {
-    PHONG_P_X, PHONG_P_Y, PHONG_P_Z,         /* eye-space position */
-    PHONG_N_X, PHONG_N_Y, PHONG_N_Z,         /* eye-space normal */
-    PHONG_C_R, PHONG_C_G, PHONG_C_B, PHONG_C_A, /* vertex colour, only with colour material */
+    VERTEX_LIT_R = LUM_LIT_VARYING_COLOR, VERTEX_LIT_G, VERTEX_LIT_B, VERTEX_LIT_A,
+    VERTEX_LIT_COUNT
+};
+/* Varying layout of the per-fragment program (Phong), as shader.h publishes it. */
+enum {
+    PHONG_P_X = LUM_PHONG_VARYING_POSITION, PHONG_P_Y, PHONG_P_Z,
+    PHONG_N_X = LUM_PHONG_VARYING_NORMAL, PHONG_N_Y, PHONG_N_Z,
+    PHONG_C_R = LUM_PHONG_VARYING_COLOR, PHONG_C_G, PHONG_C_B, PHONG_C_A, /* colour material only */
     PHONG_COUNT_WITH_COLOR
 };
 #define PHONG_COUNT_WITHOUT_COLOR PHONG_C_R
@@ -38,6 +41,32 @@ static float clamp01(float v)
     return v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f; /* NaN -> 0 */
 }
 
+/* One output of the equation at eye-space point p with normal n (not clamped). */
+static lum_vec3 output_value(const lum_lighting_uniforms *u, const lum_material *m, lum_vec3 p,
+                             lum_vec3 n)
+{
+    if (u->output == LUM_OUTPUT_NORMAL)
+        return lum_vec3_add(lum_vec3_splat(0.5f), lum_vec3_scale(lum_vec3_normalize(n), 0.5f));
+    if (u->output == LUM_OUTPUT_ATTENUATION || u->output == LUM_OUTPUT_SPOT) {
+        if (u->output_light < 0 || u->output_light >= u->light_count)
+            return lum_vec3_splat(0.0f);
+        const lum_light *l = &u->lights[u->output_light];
+        float distance;
+        lum_vec3 lv = lum_light_vector(l, p, &distance);
+        return lum_vec3_splat(u->output == LUM_OUTPUT_SPOT ? lum_light_spot(l, lv)
+                                                           : lum_light_attenuation(l, distance));
+    }
+    lum_light_terms t =
+        lum_light_evaluate_terms(&u->light_model, u->lights, u->light_count, m, p, n);
+    switch (u->output) {
+    case LUM_OUTPUT_EMISSION: return t.emission;
+    case LUM_OUTPUT_AMBIENT: return t.ambient;
+    case LUM_OUTPUT_DIFFUSE: return t.diffuse;
+    case LUM_OUTPUT_SPECULAR: return t.specular;
+    default: return lum_light_terms_sum(&t);
+    }
+}
+
 static lum_vec4 clip_position(const lum_transform_uniforms *t, lum_vec3 p)
 {
     return lum_mat4_mul_vec4(&t->mvp, (lum_vec4){p.x, p.y, p.z, 1.0f});
@@ -56,6 +85,22 @@ static lum_vec4 lit_per_vertex_vs(const void *uniforms, const lum_vertex_in *in,
     out[VERTEX_LIT_G] = clamp01(c.y);
     out[VERTEX_LIT_B] = clamp01(c.z);
     out[VERTEX_LIT_A] = clamp01(m.alpha);
+    return clip_position(&u->transform, in->position);
+}
+
+/* Flat and Gouraud writing one part of the equation: computed at the vertex like the colour,
+ * but not clamped, so the parts add up to the unclamped sum wherever they are interpolated. */
+static lum_vec4 output_per_vertex_vs(const void *uniforms, const lum_vertex_in *in, float *out)
+{
+    const lum_lighting_uniforms *u = uniforms;
+    lum_vec3 p_eye = lum_mat4_mul_point(&u->transform.modelview, in->position);
+    lum_vec3 n_eye = lum_mat3_mul_vec3(&u->transform.normal_matrix, in->normal);
+    lum_material m = lum_material_with_vertex_color(&u->material, u->color_material, in->color);
+    lum_vec3 c = output_value(u, &m, p_eye, n_eye);
+    out[VERTEX_LIT_R] = c.x;
+    out[VERTEX_LIT_G] = c.y;
+    out[VERTEX_LIT_B] = c.z;
+    out[VERTEX_LIT_A] = 1.0f;
     return clip_position(&u->transform, in->position);
 }
 
@@ -91,21 +136,42 @@ static lum_vec4 phong_vs(const void *uniforms, const lum_vertex_in *in, float *o
     return clip_position(&u->transform, in->position);
 }
 
+/* Fragment i of a Phong batch: its eye-space position, normal and material. */
+static void phong_fragment(const lum_lighting_uniforms *u, const lum_fragment_batch *b, int i,
+                           lum_vec3 *p, lum_vec3 *n, lum_material *m)
+{
+    const float(*v)[LUM_FRAGMENT_BATCH] = b->varying;
+    *p = (lum_vec3){v[PHONG_P_X][i], v[PHONG_P_Y][i], v[PHONG_P_Z][i]};
+    *n = (lum_vec3){v[PHONG_N_X][i], v[PHONG_N_Y][i], v[PHONG_N_Z][i]};
+    *m = u->material;
+    if (u->color_material != LUM_COLOR_MATERIAL_NONE)
+        *m = lum_material_with_vertex_color(
+            &u->material, u->color_material,
+            (lum_vec4){v[PHONG_C_R][i], v[PHONG_C_G][i], v[PHONG_C_B][i], v[PHONG_C_A][i]});
+}
+
 static void phong_fs(const void *uniforms, const lum_fragment_batch *b, lum_vec4 *out)
 {
     const lum_lighting_uniforms *u = uniforms;
-    const float(*v)[LUM_FRAGMENT_BATCH] = b->varying;
-    bool vertex_color = u->color_material != LUM_COLOR_MATERIAL_NONE;
     for (int i = 0; i < b->count; i++) {
-        lum_vec3 p = {v[PHONG_P_X][i], v[PHONG_P_Y][i], v[PHONG_P_Z][i]};
-        lum_vec3 n = {v[PHONG_N_X][i], v[PHONG_N_Y][i], v[PHONG_N_Z][i]};
-        lum_material m = u->material;
-        if (vertex_color)
-            m = lum_material_with_vertex_color(
-                &u->material, u->color_material,
-                (lum_vec4){v[PHONG_C_R][i], v[PHONG_C_G][i], v[PHONG_C_B][i], v[PHONG_C_A][i]});
+        lum_vec3 p, n;
+        lum_material m;
+        phong_fragment(u, b, i, &p, &n, &m);
         lum_vec3 c = lum_light_evaluate(&u->light_model, u->lights, u->light_count, &m, p, n);
         out[i] = (lum_vec4){c.x, c.y, c.z, m.alpha};
+    }
+}
+
+/* phong_fs writing one part of the equation instead of the sum. */
+static void phong_output_fs(const void *uniforms, const lum_fragment_batch *b, lum_vec4 *out)
+{
+    const lum_lighting_uniforms *u = uniforms;
+    for (int i = 0; i < b->count; i++) {
+        lum_vec3 p, n;
+        lum_material m;
+        phong_fragment(u, b, i, &p, &n, &m);
+        lum_vec3 c = output_value(u, &m, p, n);
+        out[i] = (lum_vec4){c.x, c.y, c.z, 1.0f};
     }
 }
 
@@ -115,7 +181,7 @@ lum_program lum_program_lit(lum_shading shading, const lum_lighting_uniforms *un
     p.uniforms = uniforms;
     if (shading == LUM_SHADING_PHONG) {
         p.vertex = phong_vs;
-        p.fragment = phong_fs;
+        p.fragment = uniforms->output == LUM_OUTPUT_COLOR ? phong_fs : phong_output_fs;
         p.varying_count = uniforms->color_material != LUM_COLOR_MATERIAL_NONE
                               ? PHONG_COUNT_WITH_COLOR
                               : PHONG_COUNT_WITHOUT_COLOR;
@@ -123,7 +189,7 @@ lum_program lum_program_lit(lum_shading shading, const lum_lighting_uniforms *un
             p.interp[k] = LUM_INTERP_SMOOTH;
         return p;
     }
-    p.vertex = lit_per_vertex_vs;
+    p.vertex = uniforms->output == LUM_OUTPUT_COLOR ? lit_per_vertex_vs : output_per_vertex_vs;
     p.fragment = interpolated_color_fs;
     p.varying_count = VERTEX_LIT_COUNT;
     for (int k = 0; k < p.varying_count; k++)

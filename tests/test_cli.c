@@ -207,6 +207,9 @@ static void test_usage_errors(void **state)
         {"render x.scene --size 0x10", "--size"},
         {"render x.scene --subpixel-bits 9", "--subpixel-bits"},
         {"render x.scene --raster", "needs a value"},
+        {"render x.scene --aov difuse", "did you mean 'diffuse'?"},
+        {"render x.scene --probe 3", "--probe"},
+        {"render x.scene --aov-light -1", "--aov-light"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         int status = run(cases[i].args, err, sizeof err);
@@ -254,6 +257,31 @@ static void test_render_writes_png(void **state)
     closedir(d);
 }
 
+/* --aov all writes the eleven AOVs beside the image as OUT.NAME.png, --stats and --probe
+ * print; a probe outside the image is bad input (exit 2) and writes nothing. */
+static void test_inspection_options(void **state)
+{
+    (void)state;
+    char scene[512], out[512], args[1600], err[4096], path[700];
+    snprintf(scene, sizeof scene, "%s/inspect.scene", tmpdir);
+    write_file(scene, "size 24 16\nlight {\n  position 0 0 1 0\n}\nobject sphere {\n}\n");
+    snprintf(out, sizeof out, "%s/inspect.png", tmpdir);
+    snprintf(args, sizeof args, "render '%s' -o '%s' --aov all --stats --probe 12,8", scene, out);
+    assert_int_equal(run(args, err, sizeof err), 0);
+    const char *names[] = {"emission", "ambient", "diffuse", "specular", "attenuation", "spot",
+                           "normal", "depth", "overdraw", "triangles", "wireframe"};
+    for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) {
+        snprintf(path, sizeof path, "%s/inspect.%s.png", tmpdir, names[k]);
+        if (!file_exists(path))
+            fail_msg("--aov all did not write %s", path);
+    }
+    snprintf(out, sizeof out, "%s/never.png", tmpdir);
+    snprintf(args, sizeof args, "render '%s' -o '%s' --probe 24,0", scene, out);
+    assert_int_equal(run(args, err, sizeof err), 2);
+    assert_non_null(strstr(err, "outside the 24x16 image"));
+    assert_false(file_exists(out));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -263,6 +291,7 @@ int main(void)
         cmocka_unit_test(test_usage_errors),
         cmocka_unit_test(test_help_and_version),
         cmocka_unit_test(test_render_writes_png),
+        cmocka_unit_test(test_inspection_options),
     };
     return cmocka_run_group_tests_name("cli", tests, setup_tmpdir, remove_tmpdir);
 }

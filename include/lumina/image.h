@@ -14,6 +14,10 @@
 bool lum_png_write(const char *path, int width, int height, const uint8_t *rgba, int channels,
                    lum_error *err);
 
+/* Write 16-bit greyscale (the depth AOV), through a temporary file like lum_png_write. */
+bool lum_png_write_gray16(const char *path, int width, int height, const uint16_t *gray,
+                          lum_error *err);
+
 /* Read any PNG as 8-bit RGBA (caller frees *rgba). */
 bool lum_png_read(const char *path, int *width, int *height, uint8_t **rgba, lum_error *err);
 

@@ -65,10 +65,11 @@ typedef struct {
     long triangles_culled;              /* back or front face culling */
     long triangles_rasterized;
     long blocks_visited, blocks_rejected, blocks_accepted_whole;
-    long fragments_covered, fragments_passed_depth;
+    long fragments_covered, fragments_passed_depth; /* every fragment that passes is shaded */
+    /* with lum_draw_call.measure_time: seconds spent in each stage */
+    double seconds_vertex, seconds_clip, seconds_setup, seconds_raster;
 } lum_stats;
 
-void lum_stats_add(lum_stats *total, const lum_stats *s);
 
 /* ---- vertex stage output, clip stage in/out ---- */
 typedef struct {
@@ -153,8 +154,30 @@ typedef struct {
     bool depth_write;
 } lum_depth_state;
 
+/* Screen-space barycentric weights of pixel (x, y) in t: lambda_k = E_k(p) / E_k(v_k). */
+void lum_raster_barycentrics(const lum_setup_triangle *t, int x, int y, float lambda[3]);
+
+/* The varyings of one fragment with weights lambda, by each varying's qualifier. */
+void lum_raster_interpolate(const lum_setup_triangle *t, const lum_program *p,
+                            const float lambda[3], float out[LUM_MAX_VARYINGS]);
+
+/* Optional observers of a draw, for the tools that show what the rasterizer does (AOVs,
+ * the pixel probe, --stats): NULL in a plain render, so the raster loop pays one pointer
+ * test per block. triangle_id is the index of the triangle in the draw call (the pieces
+ * of a clipped triangle share it). */
+typedef struct {
+    void *ctx;
+    /* each triangle that setup accepted, before it is rasterized */
+    void (*triangle)(void *ctx, const lum_setup_triangle *t, int triangle_id);
+    /* each 8x8 block with covered pixels: bit j*8+i is pixel (bx+i, by+j); `passed` are
+     * those that passed the depth test and were shaded */
+    void (*block)(void *ctx, const lum_setup_triangle *t, const lum_program *p,
+                  int triangle_id, int bx, int by, uint64_t covered, uint64_t passed);
+} lum_raster_hooks;
+
 void lum_raster_triangle(lum_framebuffer *fb, const lum_setup_triangle *t, const lum_program *p,
-                         lum_depth_state depth, lum_stats *stats);
+                         lum_depth_state depth, int triangle_id, const lum_raster_hooks *hooks,
+                         lum_stats *stats);
 
 /* ---- one draw call (draw.c) ---- */
 typedef struct {
@@ -168,6 +191,8 @@ typedef struct {
     lum_cull cull;
     bool finite_far; /* whether to clip against the far plane */
     lum_depth_state depth;
+    const lum_raster_hooks *hooks; /* NULL, or observers (above) */
+    bool measure_time;             /* fill the stats' per-stage seconds (costs a clock read per stage and triangle) */
 } lum_draw_call;
 
 /* Shade, clip, set up and rasterize every triangle of the call. False (err filled) only if

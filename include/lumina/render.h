@@ -16,4 +16,20 @@ lum_mat4 lum_scene_projection_matrix(const lum_scene *scene);
 bool lum_render_scene(const lum_scene *scene, lum_framebuffer *fb, lum_stats *stats,
                       lum_error *err);
 
+/* What the tools that look inside a render (inspect.h, probe.h) ask of it. */
+typedef struct {
+    lum_shading_output output; /* LUM_OUTPUT_COLOR for the image itself, else one AOV */
+    int output_light;          /* the light of the attenuation and spot outputs */
+    const lum_raster_hooks *hooks; /* raster observers, or NULL */
+    bool measure_time;         /* per-stage seconds in the stats */
+    /* Called before each draw call, with the index of the object it draws (the call's
+     * program.uniforms is a lum_lighting_uniforms); may be NULL. */
+    void (*before_draw)(void *ctx, int object_index, const lum_draw_call *call);
+    void *ctx;
+} lum_render_request;
+
+/* lum_render_scene with a request (NULL: the plain image). */
+bool lum_render_scene_with(const lum_scene *scene, const lum_render_request *request,
+                           lum_framebuffer *fb, lum_stats *stats, lum_error *err);
+
 #endif

@@ -1,0 +1,46 @@
+/* lumina/inspect.h: images of the parts of a render (AOVs), for seeing what each term of the
+ * equation and each stage of the rasterizer contributes.
+ *
+ *   emission, ambient, diffuse, specular   one term of the equation (they add up to the image
+ *                                          before clamping), computed where the shading mode
+ *                                          computes light: per vertex or per fragment
+ *   attenuation, spot                      one light's factor as grey (light 0 by default)
+ *   normal                                 the unit eye-space normal as colour 0.5 + 0.5 n
+ *   depth                                  z/w as 16-bit grey (black at the near plane)
+ *   overdraw                               fragments each pixel received, as a heat map
+ *   triangles                              each visible triangle in its own colour
+ *   wireframe                              the visible triangle edges over the image
+ */
+#ifndef LUMINA_INSPECT_H
+#define LUMINA_INSPECT_H
+
+#include <stdio.h>
+
+#include "lumina/render.h"
+
+typedef enum {
+    LUM_AOV_EMISSION, LUM_AOV_AMBIENT, LUM_AOV_DIFFUSE, LUM_AOV_SPECULAR, LUM_AOV_ATTENUATION,
+    LUM_AOV_SPOT, LUM_AOV_NORMAL, LUM_AOV_DEPTH, LUM_AOV_OVERDRAW, LUM_AOV_TRIANGLES,
+    LUM_AOV_WIREFRAME, LUM_AOV_COUNT
+} lum_aov;
+
+/* The AOV's name as the command line spells it ("emission", ...). */
+const char *lum_aov_name(lum_aov aov);
+/* The names in lum_aov order, for parsing and suggestions. */
+extern const char *const LUM_AOV_NAMES[LUM_AOV_COUNT];
+
+/* Heat-map colour of an overdraw count: 0 black, 1 blue, 2 green, 3 yellow, 4 orange,
+ * 5 red, 6 or more white. */
+lum_vec4 lum_overdraw_color(int count);
+
+/* Render the scene's AOV into rgba (width * height * 4 bytes, caller frees with free()) or,
+ * for depth, into gray16 (caller frees); the other pointer is left NULL. For overdraw, one
+ * line describing the scale and the maximum is printed to info (if not NULL). */
+bool lum_aov_render(const lum_scene *scene, lum_aov aov, int light, uint8_t **rgba,
+                    uint16_t **gray16, FILE *info, lum_error *err);
+
+/* lum_aov_render, then write the PNG (RGB, or 16-bit grey for depth) to path. */
+bool lum_aov_write(const lum_scene *scene, lum_aov aov, int light, const char *path, FILE *info,
+                   lum_error *err);
+
+#endif

@@ -1,0 +1,238 @@
+/* inspect.c: the AOVs, images of one part of a render each (inspect.h). The terms of the
+ * equation come from the lighting programs themselves (lum_shading_output); the raster
+ * views (overdraw, triangles, wireframe) come from observers of the raster stage. */
+#include "lumina/inspect.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "lumina/image.h"
+
+const char *const LUM_AOV_NAMES[LUM_AOV_COUNT] = {
+    "emission", "ambient", "diffuse", "specular", "attenuation", "spot",
+    "normal",   "depth",   "overdraw", "triangles", "wireframe",
+};
+
+const char *lum_aov_name(lum_aov aov)
+{
+    return aov >= 0 && aov < LUM_AOV_COUNT ? LUM_AOV_NAMES[aov] : "?";
+}
+
+lum_vec4 lum_overdraw_color(int count)
+{
+    static const lum_vec4 scale[] = {
+        {0, 0, 0, 1}, {0, 0.25f, 1, 1}, {0, 0.8f, 0, 1}, {1, 1, 0, 1}, {1, 0.5f, 0, 1},
+        {1, 0, 0, 1}, {1, 1, 1, 1},
+    };
+    int n = (int)(sizeof scale / sizeof scale[0]);
+    return scale[count < 0 ? 0 : count >= n ? n - 1 : count];
+}
+
+/* ---- raster observers ---- */
+
+typedef struct {
+    int width, height;
+    int *overdraw;            /* fragments covered per pixel */
+    uint32_t *visible;        /* per pixel: 1 + the index of the visible triangle, 0 for none */
+    int object_index;
+    uint32_t next_base;       /* first global triangle number of the current draw */
+    uint32_t draw_base;
+    double *edges;            /* wireframe: x0 y0 z0 x1 y1 z1 per edge */
+    size_t edge_count, edge_capacity;
+    bool out_of_memory;
+} observer;
+
+static void before_draw(void *ctx, int object_index, const lum_draw_call *call)
+{
+    observer *o = ctx;
+    o->object_index = object_index;
+    o->draw_base = o->next_base;
+    o->next_base += (uint32_t)call->triangle_count;
+}
+
+static void on_block(void *ctx, const lum_setup_triangle *t, const lum_program *p,
+                     int triangle_id, int bx, int by, uint64_t covered, uint64_t passed)
+{
+    (void)t;
+    (void)p;
+    observer *o = ctx;
+    for (int bit = 0; bit < 64; bit++) {
+        size_t i = (size_t)(by + bit / 8) * o->width + (size_t)(bx + bit % 8);
+        if (o->overdraw && (covered >> bit & 1))
+            o->overdraw[i]++;
+        if (o->visible && (passed >> bit & 1))
+            o->visible[i] = o->draw_base + (uint32_t)triangle_id + 1;
+    }
+}
+
+static void on_triangle(void *ctx, const lum_setup_triangle *t, int triangle_id)
+{
+    (void)triangle_id;
+    observer *o = ctx;
+    if (o->edge_count + 3 > o->edge_capacity) {
+        size_t cap = o->edge_capacity ? 2 * o->edge_capacity : 1024;
+        double *e = realloc(o->edges, cap * 6 * sizeof *e);
+        if (!e) {
+            o->out_of_memory = true;
+            return;
+        }
+        o->edges = e;
+        o->edge_capacity = cap;
+    }
+    for (int k = 0; k < 3; k++) {
+        int a = k, b = (k + 1) % 3;
+        double *e = &o->edges[6 * o->edge_count++];
+        e[0] = t->wx[a]; e[1] = t->wy[a]; e[2] = t->z[a];
+        e[3] = t->wx[b]; e[4] = t->wy[b]; e[5] = t->z[b];
+    }
+}
+
+/* A distinct, stable colour per triangle number: a hash spread over the hue circle. */
+static lum_vec4 triangle_color(uint32_t id)
+{
+    uint32_t h = id * 2654435761u;
+    h ^= h >> 15;
+    float r = (float)(h & 0xff), g = (float)(h >> 8 & 0xff), b = (float)(h >> 16 & 0xff);
+    return (lum_vec4){0.2f + 0.8f * r / 255.0f, 0.2f + 0.8f * g / 255.0f,
+                      0.2f + 0.8f * b / 255.0f, 1};
+}
+
+/* Draw the recorded edges over fb where they are not hidden: a point of an edge at screen
+ * depth z (linear along the edge, as depth is linear in screen space) shows if it is no
+ * further than the surface stored there, give or take a small tolerance. The edge pixels
+ * are marked first and coloured after, dark over bright pixels and light over dark ones,
+ * so an edge shared by two triangles is not drawn twice. */
+static bool draw_wireframe(lum_framebuffer *fb, const observer *o)
+{
+    const float tolerance = 1e-3f;
+    uint8_t *mark = calloc((size_t)fb->width * fb->height, 1);
+    if (!mark)
+        return false;
+    for (size_t k = 0; k < o->edge_count; k++) {
+        const double *e = &o->edges[6 * k];
+        double dx = e[3] - e[0], dy = e[4] - e[1];
+        int steps = (int)ceil(fmax(fabs(dx), fabs(dy)));
+        steps = steps < 1 ? 1 : steps > 4 * LUM_MAX_IMAGE_SIZE ? 4 * LUM_MAX_IMAGE_SIZE : steps;
+        for (int s = 0; s <= steps; s++) {
+            double t = (double)s / steps;
+            int x = (int)floor(e[0] + t * dx), y = (int)floor(e[1] + t * dy);
+            if (x < 0 || y < 0 || x >= fb->width || y >= fb->height)
+                continue;
+            float z = (float)(e[2] + t * (e[5] - e[2]));
+            size_t i = (size_t)y * fb->width + x;
+            if (z <= fb->depth[i] + tolerance)
+                mark[i] = 1;
+        }
+    }
+    for (size_t i = 0; i < (size_t)fb->width * fb->height; i++) {
+        if (!mark[i])
+            continue;
+        uint8_t *px = &fb->rgba[i * 4];
+        int luma = (px[0] * 3 + px[1] * 6 + px[2]) / 10;
+        px[0] = px[1] = px[2] = luma > 96 ? 0 : 255;
+    }
+    free(mark);
+    return true;
+}
+
+static lum_shading_output term_output(lum_aov aov)
+{
+    switch (aov) {
+    case LUM_AOV_EMISSION: return LUM_OUTPUT_EMISSION;
+    case LUM_AOV_AMBIENT: return LUM_OUTPUT_AMBIENT;
+    case LUM_AOV_DIFFUSE: return LUM_OUTPUT_DIFFUSE;
+    case LUM_AOV_SPECULAR: return LUM_OUTPUT_SPECULAR;
+    case LUM_AOV_ATTENUATION: return LUM_OUTPUT_ATTENUATION;
+    case LUM_AOV_SPOT: return LUM_OUTPUT_SPOT;
+    case LUM_AOV_NORMAL: return LUM_OUTPUT_NORMAL;
+    default: return LUM_OUTPUT_COLOR;
+    }
+}
+
+static void print_overdraw_scale(FILE *info, const observer *o)
+{
+    int max = 0;
+    long covered = 0, total = 0;
+    size_t at = 0;
+    for (size_t i = 0; i < (size_t)o->width * o->height; i++) {
+        if (o->overdraw[i] > max) {
+            max = o->overdraw[i];
+            at = i;
+        }
+        covered += o->overdraw[i] > 0;
+        total += o->overdraw[i];
+    }
+    fprintf(info,
+            "overdraw: 0 black, 1 blue, 2 green, 3 yellow, 4 orange, 5 red, 6+ white; "
+            "max %d fragments at pixel (%zu, %zu); %.2f fragments per covered pixel\n",
+            max, at % (size_t)o->width, at / (size_t)o->width,
+            covered ? (double)total / (double)covered : 0.0);
+}
+
+bool lum_aov_render(const lum_scene *scene, lum_aov aov, int light, uint8_t **rgba,
+                    uint16_t **gray16, FILE *info, lum_error *err)
+{
+    *rgba = NULL;
+    *gray16 = NULL;
+    size_t pixels = (size_t)scene->width * (size_t)scene->height;
+    observer o = {.width = scene->width, .height = scene->height};
+    lum_raster_hooks hooks = {.ctx = &o};
+    lum_render_request request = {.output = term_output(aov), .output_light = light,
+                                  .before_draw = before_draw, .ctx = &o};
+    if (aov == LUM_AOV_OVERDRAW || aov == LUM_AOV_TRIANGLES || aov == LUM_AOV_WIREFRAME) {
+        request.hooks = &hooks;
+        hooks.block = aov == LUM_AOV_WIREFRAME ? NULL : on_block;
+        hooks.triangle = aov == LUM_AOV_WIREFRAME ? on_triangle : NULL;
+    }
+    if (aov == LUM_AOV_OVERDRAW && !(o.overdraw = calloc(pixels, sizeof *o.overdraw)))
+        return lum_fail_oom(err, NULL);
+    if (aov == LUM_AOV_TRIANGLES && !(o.visible = calloc(pixels, sizeof *o.visible)))
+        return lum_fail_oom(err, NULL);
+
+    lum_framebuffer fb;
+    bool ok = lum_render_scene_with(scene, &request, &fb, NULL, err);
+    if (ok && o.out_of_memory)
+        ok = lum_fail_oom(err, NULL);
+    if (ok && aov == LUM_AOV_DEPTH) {
+        /* z/w in [0, 1] to 16 bits: round(z * 65535) */
+        if (!(*gray16 = malloc(pixels * sizeof **gray16)))
+            ok = lum_fail_oom(err, NULL);
+        for (size_t i = 0; ok && i < pixels; i++)
+            (*gray16)[i] = (uint16_t)(fb.depth[i] * 65535.0f + 0.5f);
+    } else if (ok) {
+        for (size_t i = 0; aov == LUM_AOV_OVERDRAW && i < pixels; i++)
+            lum_framebuffer_store(&fb, (int)(i % fb.width), (int)(i / fb.width),
+                                  lum_overdraw_color(o.overdraw[i]));
+        for (size_t i = 0; aov == LUM_AOV_TRIANGLES && i < pixels; i++)
+            if (o.visible[i])
+                lum_framebuffer_store(&fb, (int)(i % fb.width), (int)(i / fb.width),
+                                      triangle_color(o.visible[i] - 1));
+        if (aov == LUM_AOV_WIREFRAME && !draw_wireframe(&fb, &o))
+            ok = lum_fail_oom(err, NULL);
+        if (ok && aov == LUM_AOV_OVERDRAW && info)
+            print_overdraw_scale(info, &o);
+        if (ok) {
+            *rgba = fb.rgba;
+            fb.rgba = NULL; /* handed to the caller */
+        }
+    }
+    lum_framebuffer_free(&fb);
+    free(o.overdraw);
+    free(o.visible);
+    free(o.edges);
+    return ok;
+}
+
+bool lum_aov_write(const lum_scene *scene, lum_aov aov, int light, const char *path, FILE *info,
+                   lum_error *err)
+{
+    uint8_t *rgba;
+    uint16_t *gray;
+    if (!lum_aov_render(scene, aov, light, &rgba, &gray, info, err))
+        return false;
+    bool ok = gray ? lum_png_write_gray16(path, scene->width, scene->height, gray, err)
+                   : lum_png_write(path, scene->width, scene->height, rgba, 3, err);
+    free(rgba);
+    free(gray);
+    return ok;
+}

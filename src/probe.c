@@ -1,0 +1,247 @@
+/* probe.c: the computation of one pixel, step by step (probe.h).
+ *
+ * The render runs with a raster observer that, each time a fragment at the probed pixel
+ * passes the depth test, records what produced it: the triangle, its window vertices, the
+ * barycentric and perspective-correct weights, the interpolated varyings, the triangle's
+ * original vertices and the uniforms. The last record is the visible fragment. The equation
+ * is then evaluated again with the same lighting functions, printing each step; for flat
+ * and Gouraud shading at the triangle's vertices, then interpolated as the rasterizer did.
+ */
+#include "lumina/probe.h"
+
+#include <string.h>
+
+typedef struct {
+    int x, y;
+    /* the draw call under way */
+    int object_index;
+    const lum_draw_call *call;
+    /* the visible fragment, once found */
+    bool found;
+    int found_object, triangle_id;
+    double wx[3], wy[3];
+    float z[3], inv_w[3], depth;
+    float lambda[3], mu[3];
+    int varying_count;
+    float varyings[LUM_MAX_VARYINGS];
+    lum_vertex_in corners[3]; /* the triangle's vertices before clipping, model space */
+    lum_lighting_uniforms uniforms;
+    lum_light lights[LUM_MAX_LIGHTS];
+} probe;
+
+static void before_draw(void *ctx, int object_index, const lum_draw_call *call)
+{
+    probe *p = ctx;
+    p->object_index = object_index;
+    p->call = call;
+}
+
+static void on_block(void *ctx, const lum_setup_triangle *t, const lum_program *prog,
+                     int triangle_id, int bx, int by, uint64_t covered, uint64_t passed)
+{
+    (void)covered;
+    probe *p = ctx;
+    int i = p->x - bx, j = p->y - by;
+    if (i < 0 || i > 7 || j < 0 || j > 7 || !(passed >> (j * 8 + i) & 1))
+        return;
+    p->found = true;
+    p->found_object = p->object_index;
+    p->triangle_id = triangle_id;
+    for (int k = 0; k < 3; k++) {
+        p->wx[k] = t->wx[k];
+        p->wy[k] = t->wy[k];
+        p->z[k] = t->z[k];
+        p->inv_w[k] = t->inv_w[k];
+        p->corners[k] = p->call->vertices[p->call->indices[3 * triangle_id + k]];
+    }
+    lum_raster_barycentrics(t, p->x, p->y, p->lambda);
+    float q = p->lambda[0] * t->inv_w[0] + p->lambda[1] * t->inv_w[1] + p->lambda[2] * t->inv_w[2];
+    for (int k = 0; k < 3; k++)
+        p->mu[k] = p->lambda[k] * t->inv_w[k] / q;
+    p->depth = p->lambda[0] * t->z[0] + p->lambda[1] * t->z[1] + p->lambda[2] * t->z[2];
+    p->varying_count = prog->varying_count;
+    lum_raster_interpolate(t, prog, p->lambda, p->varyings);
+    p->uniforms = *(const lum_lighting_uniforms *)prog->uniforms;
+    int n = p->uniforms.light_count < LUM_MAX_LIGHTS ? p->uniforms.light_count : LUM_MAX_LIGHTS;
+    memcpy(p->lights, p->uniforms.lights, (size_t)n * sizeof *p->lights);
+    p->uniforms.lights = p->lights;
+    p->uniforms.light_count = n;
+}
+
+static void put3(FILE *out, const char *name, lum_vec3 v)
+{
+    fprintf(out, "%s = (%.6f, %.6f, %.6f)\n", name, v.x, v.y, v.z);
+}
+
+/* The equation at eye-space point p with normal n, every step printed with `indent`;
+ * returns the unclamped sum. The values come from the lighting functions the shaders use. */
+static lum_vec3 print_equation(FILE *out, const char *indent, const lum_lighting_uniforms *u,
+                               const lum_material *m, lum_vec3 p, lum_vec3 n_in)
+{
+    const lum_light_model *lm = &u->light_model;
+    lum_vec3 n = lum_vec3_normalize(n_in);
+    fprintf(out, "%s", indent); put3(out, "p (eye space)", p);
+    fprintf(out, "%s", indent);
+    fprintf(out, "N = normalize(%.6f, %.6f, %.6f) (length %.6f) = (%.6f, %.6f, %.6f)\n", n_in.x,
+            n_in.y, n_in.z, lum_vec3_length(n_in), n.x, n.y, n.z);
+    lum_vec3 v = lum_view_vector(lm, p);
+    fprintf(out, "%sV = %s = (%.6f, %.6f, %.6f)\n", indent,
+            lm->local_viewer ? "normalize(-p) (local viewer)" : "(0, 0, 1) (infinite viewer)", v.x,
+            v.y, v.z);
+    lum_light_terms t = lum_light_evaluate_terms(lm, u->lights, u->light_count, m, p, n_in);
+    fprintf(out, "%s", indent); put3(out, "emission = e_m", lum_light_emission(m));
+    fprintf(out, "%s", indent);
+    put3(out, "global ambient = a_lm * a_m", lum_light_global_ambient(lm, m));
+    for (int i = 0; i < u->light_count; i++) {
+        const lum_light *l = &u->lights[i];
+        float d;
+        lum_vec3 L = lum_light_vector(l, p, &d);
+        float att = lum_light_attenuation(l, d), spot = lum_light_spot(l, L);
+        float n_dot_l = lum_vec3_dot(n, L);
+        const char *kind = l->position.w == 0.0f ? "directional, towards"
+                           : l->spot_cutoff_deg == 180.0f ? "point light at"
+                                                          : "spot light at";
+        fprintf(out, "%slight %d: %s (%.4f, %.4f, %.4f) in eye space\n", indent, i, kind,
+                l->position.x, l->position.y, l->position.z);
+        fprintf(out, "%s  L = (%.6f, %.6f, %.6f)", indent, L.x, L.y, L.z);
+        if (l->position.w != 0.0f)
+            fprintf(out, ", distance d = %.6f", d);
+        fprintf(out, ", N.L = %.6f\n", n_dot_l);
+        if (l->position.w != 0.0f)
+            fprintf(out, "%s  attenuation = 1 / (%g + %g d + %g d^2) = %.6f\n", indent,
+                    l->constant_attenuation, l->linear_attenuation, l->quadratic_attenuation,
+                    att);
+        if (l->spot_cutoff_deg == 180.0f)
+            fprintf(out, "%s  spot = 1 (cutoff 180: not a spot light)\n", indent);
+        else
+            fprintf(out, "%s  spot: -L.s = %.6f, cos(cutoff %g) = %.6f -> spot = %.6f\n", indent,
+                    -lum_vec3_dot(L, l->spot_direction), l->spot_cutoff_deg, l->spot_cos_cutoff,
+                    spot);
+        lum_vec3 amb = lum_light_ambient(l, m), dif = lum_light_diffuse(n_dot_l, l, m);
+        if (lm->specular_model == LUM_SPECULAR_BLINN) {
+            lum_vec3 h = lum_vec3_normalize(lum_vec3_add(L, v));
+            fprintf(out, "%s  H = normalize(L + V) = (%.6f, %.6f, %.6f), N.H = %.6f\n", indent,
+                    h.x, h.y, h.z, lum_vec3_dot(n, h));
+        } else {
+            lum_vec3 r = lum_vec3_sub(lum_vec3_scale(n, 2.0f * n_dot_l), L);
+            fprintf(out, "%s  R = 2 (N.L) N - L = (%.6f, %.6f, %.6f), R.V = %.6f\n", indent, r.x,
+                    r.y, r.z, lum_vec3_dot(r, v));
+        }
+        float f = lum_specular_factor(lm, n, L, v, m->shininess);
+        if (lum_vec3_dot(n, n) == 0.0f || lum_vec3_dot(L, L) == 0.0f)
+            f = 0.0f; /* as lum_light_evaluate_terms: no normal or no direction, no specular */
+        fprintf(out, "%s  specular factor = %s^%g%s = %.6f\n", indent,
+                lm->specular_model == LUM_SPECULAR_BLINN ? "max(N.H, 0)" : "max(R.V, 0)",
+                m->shininess, lm->specular_facing ? " (0 where N.L <= 0)" : "", f);
+        lum_vec3 spe = lum_light_specular(f, l, m);
+        fprintf(out, "%s  ", indent); put3(out, "ambient = a_l * a_m", amb);
+        fprintf(out, "%s  ", indent); put3(out, "diffuse = max(N.L, 0) d_l * d_m", dif);
+        fprintf(out, "%s  ", indent); put3(out, "specular = factor s_l * s_m", spe);
+        fprintf(out, "%s  ", indent);
+        put3(out, "contribution = attenuation spot (ambient + diffuse + specular)",
+             lum_vec3_scale(lum_vec3_add(lum_vec3_add(amb, dif), spe), att * spot));
+    }
+    lum_vec3 sum = lum_light_terms_sum(&t);
+    fprintf(out, "%s", indent); put3(out, "terms: emission", t.emission);
+    fprintf(out, "%s", indent); put3(out, "       ambient (global + lights)", t.ambient);
+    fprintf(out, "%s", indent); put3(out, "       diffuse", t.diffuse);
+    fprintf(out, "%s", indent); put3(out, "       specular", t.specular);
+    fprintf(out, "%s", indent); put3(out, "sum", sum);
+    return sum;
+}
+
+static float clamp01(float c)
+{
+    return c > 0.0f ? (c < 1.0f ? c : 1.0f) : 0.0f;
+}
+
+static lum_material corner_material(const lum_lighting_uniforms *u, const lum_vertex_in *c)
+{
+    return lum_material_with_vertex_color(&u->material, u->color_material, c->color);
+}
+
+static void print_probe(FILE *out, const probe *p, const lum_scene *scene,
+                        const lum_framebuffer *fb)
+{
+    const uint8_t *px = &fb->rgba[((size_t)p->y * fb->width + p->x) * 4];
+    fprintf(out, "probe pixel (%d, %d): centre (%.1f, %.1f) in window space (y down)\n", p->x,
+            p->y, p->x + 0.5, p->y + 0.5);
+    if (!p->found) {
+        fprintf(out, "  no fragment: the background (%d, %d, %d)\n", px[0], px[1], px[2]);
+        return;
+    }
+    static const char *const shading[] = {"flat", "gouraud", "phong"};
+    lum_shading mode = scene->options.shading;
+    fprintf(out, "covered by object %d (line %d of %s), triangle %d; shading %s\n",
+            p->found_object, scene->objects[p->found_object].line, scene->source,
+            p->triangle_id, shading[mode]);
+    for (int k = 0; k < 3; k++)
+        fprintf(out, "  window vertex %d: (%.4f, %.4f), z/w = %.6f, 1/w = %.6g\n", k, p->wx[k],
+                p->wy[k], p->z[k], p->inv_w[k]);
+    fprintf(out, "  barycentric weights lambda = (%.6f, %.6f, %.6f) (screen space)\n",
+            p->lambda[0], p->lambda[1], p->lambda[2]);
+    fprintf(out, "  perspective-correct mu_k = lambda_k/w_k / sum = (%.6f, %.6f, %.6f)\n",
+            p->mu[0], p->mu[1], p->mu[2]);
+    fprintf(out, "  depth z = sum lambda_k z_k = %.6f (stored %.6f)\n", p->depth,
+            fb->depth[(size_t)p->y * fb->width + p->x]);
+
+    const lum_lighting_uniforms *u = &p->uniforms;
+    lum_vec3 color;
+    if (mode == LUM_SHADING_PHONG) {
+        const float *pv = &p->varyings[LUM_PHONG_VARYING_POSITION];
+        const float *nv = &p->varyings[LUM_PHONG_VARYING_NORMAL];
+        const float *cv = &p->varyings[LUM_PHONG_VARYING_COLOR];
+        lum_vec3 pos = {pv[0], pv[1], pv[2]}, n = {nv[0], nv[1], nv[2]};
+        lum_material m = u->material;
+        if (u->color_material != LUM_COLOR_MATERIAL_NONE) {
+            m = lum_material_with_vertex_color(&u->material, u->color_material,
+                                               (lum_vec4){cv[0], cv[1], cv[2], cv[3]});
+            fprintf(out, "  interpolated vertex colour = (%.6f, %.6f, %.6f)\n", cv[0], cv[1],
+                    cv[2]);
+        }
+        fprintf(out, "the equation at the fragment (position and normal interpolated with mu):\n");
+        color = print_equation(out, "  ", u, &m, pos, n);
+    } else {
+        lum_vec3 lit[3];
+        for (int k = 0; k < 3; k++) {
+            const lum_vertex_in *c = &p->corners[k];
+            lum_material m = corner_material(u, c);
+            fprintf(out, "the equation at the triangle's vertex %d:\n", k);
+            lum_vec3 s = print_equation(out, "  ", u, &m,
+                                        lum_mat4_mul_point(&u->transform.modelview, c->position),
+                                        lum_mat3_mul_vec3(&u->transform.normal_matrix, c->normal));
+            lit[k] = (lum_vec3){clamp01(s.x), clamp01(s.y), clamp01(s.z)};
+            fprintf(out, "  "); put3(out, "clamped at the vertex", lit[k]);
+        }
+        if (mode == LUM_SHADING_FLAT)
+            fprintf(out, "flat: the provoking (last) vertex's colour fills the triangle\n");
+        else
+            fprintf(out, "gouraud: the clamped vertex colours interpolated with mu\n");
+        const float *c = &p->varyings[LUM_LIT_VARYING_COLOR];
+        color = (lum_vec3){c[0], c[1], c[2]};
+        fprintf(out, "  "); put3(out, "interpolated colour", color);
+    }
+    lum_vec3 clamped = {clamp01(color.x), clamp01(color.y), clamp01(color.z)};
+    put3(out, "clamped", clamped);
+    fprintf(out, "quantized round(255 c) = (%d, %d, %d); the image holds (%d, %d, %d)\n",
+            lum_quantize_channel(clamped.x), lum_quantize_channel(clamped.y),
+            lum_quantize_channel(clamped.z), px[0], px[1], px[2]);
+}
+
+bool lum_probe_pixel(const lum_scene *scene, int x, int y, FILE *out, lum_error *err)
+{
+    if (x < 0 || y < 0 || x >= scene->width || y >= scene->height)
+        return lum_fail(err, LUM_EXIT_BAD_INPUT, NULL, 0, 0,
+                        "--probe %d,%d is outside the %dx%d image", x, y, scene->width,
+                        scene->height);
+    probe p = {.x = x, .y = y};
+    lum_raster_hooks hooks = {.ctx = &p, .block = on_block};
+    lum_render_request request = {.output = LUM_OUTPUT_COLOR, .hooks = &hooks,
+                                  .before_draw = before_draw, .ctx = &p};
+    lum_framebuffer fb;
+    bool ok = lum_render_scene_with(scene, &request, &fb, NULL, err);
+    if (ok)
+        print_probe(out, &p, scene, &fb);
+    lum_framebuffer_free(&fb);
+    return ok;
+}

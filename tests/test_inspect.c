@@ -1,0 +1,235 @@
+/* test_inspect.c: the tools that show what a render computed: the per-term AOVs add up to the
+ * image, the overdraw count on a known overlap, depth and triangle AOVs, the stage counters,
+ * and the probe's account of one pixel. */
+#define _GNU_SOURCE
+#include <fenv.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "lumina/inspect.h"
+#include "lumina/probe.h"
+
+static void parse(const char *text, lum_scene *scene)
+{
+    lum_error err = {0};
+    if (!lum_scene_parse(text, "test.scene", scene, &err))
+        fail_msg("scene does not parse: %d:%d: %s", err.line, err.column, err.message);
+}
+
+static uint8_t *aov(const lum_scene *scene, lum_aov which)
+{
+    uint8_t *rgba;
+    uint16_t *gray;
+    lum_error err = {0};
+    if (!lum_aov_render(scene, which, 0, &rgba, &gray, NULL, &err))
+        fail_msg("%s: %s", lum_aov_name(which), err.message);
+    assert_null(gray);
+    return rgba;
+}
+
+/* A sphere with emission, two lights (one a spot with attenuation) and a material dim
+ * enough that nothing clamps: the sum of the emission, ambient, diffuse and specular images
+ * equals the image within 2 steps (each of the four is rounded to 8 bits on its own: at
+ * most 4 x 0.5 steps), in Phong and in Gouraud shading. */
+static void test_term_aovs_add_up_to_the_image(void **state)
+{
+    (void)state;
+    const char *modes[] = {"phong", "gouraud"};
+    for (int m = 0; m < 2; m++) {
+        char text[2048];
+        snprintf(text, sizeof text,
+                 "size 96 72\nshading %s\n"
+                 "camera {\n  eye 0 0 4\n}\n"
+                 "light_model {\n  ambient 0.1\n  viewer local\n}\n"
+                 "light {\n  position 2 2 3 1\n  ambient 0.1\n  diffuse 0.4\n  specular 0.3\n}\n"
+                 "light {\n  position 0 3 1 1\n  spot 0 -1 -0.3 30 4\n  diffuse 0.3\n"
+                 "  specular 0.2\n  attenuation 1 0.1 0.02\n}\n"
+                 "material m {\n  emission 0.05 0.02 0.0\n  ambient 0.3\n  diffuse 0.5 0.4 0.3\n"
+                 "  specular 0.3\n  shininess 20\n}\n"
+                 "object sphere {\n  material m\n}\n",
+                 modes[m]);
+        lum_scene scene;
+        parse(text, &scene);
+        lum_framebuffer fb;
+        lum_error err;
+        assert_true(lum_render_scene(&scene, &fb, NULL, &err));
+        uint8_t *e = aov(&scene, LUM_AOV_EMISSION), *a = aov(&scene, LUM_AOV_AMBIENT),
+                *d = aov(&scene, LUM_AOV_DIFFUSE), *s = aov(&scene, LUM_AOV_SPECULAR);
+        int max_error = 0, lit = 0;
+        for (int i = 0; i < 96 * 72; i++) {
+            if (fb.depth[i] == 1.0f)
+                continue; /* background: the AOVs show it as it is, not as a sum */
+            lit++;
+            for (int c = 0; c < 3; c++) {
+                int sum = e[4 * i + c] + a[4 * i + c] + d[4 * i + c] + s[4 * i + c];
+                int diff = abs(sum - fb.rgba[4 * i + c]);
+                max_error = diff > max_error ? diff : max_error;
+                assert_true(fb.rgba[4 * i + c] < 255); /* nothing clamps */
+            }
+        }
+        assert_true(lit > 1000);
+        assert_true(max_error <= 2);
+        free(e);
+        free(a);
+        free(d);
+        free(s);
+        lum_framebuffer_free(&fb);
+        lum_scene_free(&scene);
+    }
+}
+
+/* Two planes seen face-on through an orthographic camera on a 40x40 image of [-2,2]^2: one
+ * of side 2 centred at (-0.5, 0), one of side 2 centred at (0.5, 0) and nearer. They overlap
+ * in x in [-0.5, 0.5], |y| < 1: those pixels received 2 fragments (green), the rest of each
+ * plane 1 (blue), the background 0 (black); exact. */
+static void test_overdraw_counts_a_known_overlap(void **state)
+{
+    (void)state;
+    lum_scene scene;
+    parse("size 40 40\n"
+          "camera {\n  eye 0 0 5\n  orthographic -2 2 -2 2 1 10\n}\n"
+          "object plane {\n  size 2\n  translate -0.5 0 0\n}\n"
+          "object plane {\n  size 2\n  translate 0.5 0 0.5\n}\n",
+          &scene);
+    uint8_t *o = aov(&scene, LUM_AOV_OVERDRAW);
+    /* pixel i covers x in [-2 + 0.1 i, -2 + 0.1 (i+1)]: column 20 is x = 0.05, column 12 is
+     * x = -0.75 (left plane only), column 27 is x = 0.75 (right plane only); row j is at
+     * y = 2 - 0.1 (j + 0.5): row 20 is y = -0.05, row 15 y = 0.45, row 25 y = -0.55 */
+    const struct { int x, y, count; } probes[] = {
+        {20, 20, 2}, {17, 15, 2}, {12, 20, 1}, {27, 25, 1}, {2, 20, 0}, {20, 2, 0}};
+    for (size_t k = 0; k < sizeof probes / sizeof probes[0]; k++) {
+        lum_vec4 want = lum_overdraw_color(probes[k].count);
+        const uint8_t *p = &o[4 * (probes[k].y * 40 + probes[k].x)];
+        assert_int_equal(p[0], lum_quantize_channel(want.x));
+        assert_int_equal(p[1], lum_quantize_channel(want.y));
+        assert_int_equal(p[2], lum_quantize_channel(want.z));
+    }
+    free(o);
+    lum_scene_free(&scene);
+}
+
+/* Depth: the plane z = 0 seen from z = 5 with near 1 and far 10 (orthographic) is at
+ * z/w = (5 - 1) / (10 - 1) = 0.4444..., stored as round(0.4444 * 65535) = 29127 (exact);
+ * the background is at the far plane: 65535. Triangles: the plane's 2 triangles fill the
+ * view, so exactly 2 colours appear. */
+static void test_depth_and_triangle_aovs(void **state)
+{
+    (void)state;
+    lum_scene scene;
+    parse("size 16 16\n"
+          "camera {\n  eye 0 0 5\n  orthographic -1 1 -1 1 1 10\n}\n"
+          "object plane {\n  size 1.5\n}\n",
+          &scene);
+    uint8_t *rgba;
+    uint16_t *depth;
+    lum_error err;
+    assert_true(lum_aov_render(&scene, LUM_AOV_DEPTH, 0, &rgba, &depth, NULL, &err));
+    assert_null(rgba);
+    assert_int_equal(depth[8 * 16 + 8], 29127);
+    assert_int_equal(depth[0], 65535);
+    free(depth);
+
+    uint8_t *t = aov(&scene, LUM_AOV_TRIANGLES);
+    uint32_t colors[4];
+    int n = 0;
+    for (int y = 3; y < 13; y++)
+        for (int x = 3; x < 13; x++) {
+            const uint8_t *p = &t[4 * (y * 16 + x)];
+            uint32_t c = (uint32_t)p[0] << 16 | (uint32_t)p[1] << 8 | p[2];
+            bool seen = false;
+            for (int k = 0; k < n; k++)
+                seen |= colors[k] == c;
+            if (!seen) {
+                assert_true(n < 2);
+                colors[n++] = c;
+            }
+        }
+    assert_int_equal(n, 2);
+    free(t);
+    lum_scene_free(&scene);
+}
+
+/* The stage counters of a known frame: a plane of 2 triangles filling a 16x16 view and a
+ * sphere wholly behind the camera: 4 + 545 vertices shaded, 2 + 1024 triangles in, 1024
+ * outside, 2 rasterized, 256 fragments covered and shaded (exact). */
+static void test_stats_count_each_stage(void **state)
+{
+    (void)state;
+    lum_scene scene;
+    parse("size 16 16\n"
+          "camera {\n  eye 0 0 5\n  orthographic -1 1 -1 1 1 10\n}\n"
+          "object plane {\n  size 2\n}\n"
+          "object sphere {\n  translate 0 0 20\n}\n",
+          &scene);
+    lum_stats stats = {0};
+    lum_framebuffer fb;
+    lum_error err;
+    lum_render_request request = {.output = LUM_OUTPUT_COLOR, .measure_time = true};
+    assert_true(lum_render_scene_with(&scene, &request, &fb, &stats, &err));
+    assert_int_equal(stats.vertices_shaded, 4 + 17 * 33);
+    assert_int_equal(stats.triangles_in, 2 + 2 * 16 * 32);
+    assert_int_equal(stats.triangles_outside, 2 * 16 * 32);
+    assert_int_equal(stats.triangles_rasterized, 2);
+    assert_int_equal(stats.fragments_covered, 256);
+    assert_int_equal(stats.fragments_passed_depth, 256);
+    assert_true(stats.seconds_raster >= 0.0);
+    lum_framebuffer_free(&fb);
+    lum_scene_free(&scene);
+}
+
+/* The probe of the centre pixel of a face-on plane under a directional light along its
+ * normal: N.L = 1, the terms 0.04 ambient and 0.8 diffuse, sum 0.84, quantized to 214, and
+ * the image holds the same value. */
+static void test_probe_reports_one_pixel(void **state)
+{
+    (void)state;
+    lum_scene scene;
+    parse("size 32 32\n"
+          "camera {\n  eye 0 0 5\n  orthographic -1 1 -1 1 1 10\n}\n"
+          "light {\n  position 0 0 1 0\n}\n"
+          "object plane {\n  size 4\n}\n",
+          &scene);
+    char *text = NULL;
+    size_t size = 0;
+    FILE *out = open_memstream(&text, &size);
+    assert_non_null(out);
+    lum_error err;
+    assert_true(lum_probe_pixel(&scene, 16, 16, out, &err));
+    fclose(out);
+    const char *expect[] = {
+        "probe pixel (16, 16)",
+        "covered by object 0",
+        "N.L = 1.000000",
+        "global ambient = a_lm * a_m = (0.040000, 0.040000, 0.040000)",
+        "diffuse = max(N.L, 0) d_l * d_m = (0.800000, 0.800000, 0.800000)",
+        "sum = (0.840000, 0.840000, 0.840000)",
+        "quantized round(255 c) = (214, 214, 214); the image holds (214, 214, 214)",
+    };
+    for (size_t k = 0; k < sizeof expect / sizeof expect[0]; k++)
+        if (!strstr(text, expect[k]))
+            fail_msg("probe output lacks '%s':\n%s", expect[k], text);
+    free(text);
+    assert_false(lum_probe_pixel(&scene, 32, 0, stdout, &err));
+    assert_int_equal(err.status, LUM_EXIT_BAD_INPUT);
+    lum_scene_free(&scene);
+}
+
+int main(void)
+{
+    feenableexcept(FE_INVALID | FE_DIVBYZERO | FE_OVERFLOW);
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_term_aovs_add_up_to_the_image),
+        cmocka_unit_test(test_overdraw_counts_a_known_overlap),
+        cmocka_unit_test(test_depth_and_triangle_aovs),
+        cmocka_unit_test(test_stats_count_each_stage),
+        cmocka_unit_test(test_probe_reports_one_pixel),
+    };
+    return cmocka_run_group_tests_name("inspect", tests, NULL, NULL);
+}
