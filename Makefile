@@ -2,6 +2,7 @@
 #   make            build ./lumina
 #   make run        render every scene in scenes/ into out/
 #   make test       build and run the cmocka suite (SANITIZE=1: with ASan + UBSan)
+#   make gallery    labelled contact sheets of the lab and shading comparisons in out/
 #   make clean
 # WERROR=1 (set by .ci/run) turns warnings into errors.
 
@@ -48,7 +49,7 @@ TEST_SUPPORT := $(wildcard tests/support/*.c)
 TEST_SUPPORT_OBJ := $(TEST_SUPPORT:tests/support/%.c=$(BUILD)/tests/support/%.o)
 SCENES   := $(wildcard scenes/*.scene)
 
-.PHONY: all run test clean deps
+.PHONY: all run test gallery clean deps
 .SECONDARY: # keep object files make would otherwise delete as intermediates
 all: lumina
 
@@ -86,6 +87,10 @@ run: lumina
 	@for s in $(SCENES); do \
 	  echo "render $$s"; ./lumina render "$$s" || exit 1; \
 	done
+
+# Contact sheets of the comparison sets (needs ImageMagick's montage).
+gallery: lumina
+	@scripts/gallery.sh
 
 clean:
 	rm -rf build lumina
