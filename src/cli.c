@@ -98,27 +98,16 @@ static bool parse_int(const char *s, int lo, int hi, int *out)
     return true;
 }
 
-static bool parse_size(const char *s, int *w, int *h)
+/* "A<sep>B" with A and B whole numbers in [lo, hi]: the sizes WxH and the points X,Y. */
+static bool parse_pair(const char *s, char sep, int lo, int hi, int *a, int *b)
 {
     char buf[64];
-    const char *x = strchr(s, 'x');
-    if (!x || (size_t)(x - s) >= sizeof buf)
+    const char *at = strchr(s, sep);
+    if (!at || (size_t)(at - s) >= sizeof buf)
         return false;
-    memcpy(buf, s, (size_t)(x - s));
-    buf[x - s] = '\0';
-    return parse_int(buf, 1, LUM_MAX_IMAGE_SIZE, w) && parse_int(x + 1, 1, LUM_MAX_IMAGE_SIZE, h);
-}
-
-static bool parse_point(const char *s, int *x, int *y)
-{
-    char buf[64];
-    const char *comma = strchr(s, ',');
-    if (!comma || (size_t)(comma - s) >= sizeof buf)
-        return false;
-    memcpy(buf, s, (size_t)(comma - s));
-    buf[comma - s] = '\0';
-    return parse_int(buf, 0, LUM_MAX_IMAGE_SIZE - 1, x) &&
-           parse_int(comma + 1, 0, LUM_MAX_IMAGE_SIZE - 1, y);
+    memcpy(buf, s, (size_t)(at - s));
+    buf[at - s] = '\0';
+    return parse_int(buf, lo, hi, a) && parse_int(at + 1, lo, hi, b);
 }
 
 /* Options that take a value, in the order of parse_render_args' switch; then the flags. */
@@ -172,7 +161,7 @@ static int parse_render_args(int argc, char **argv, render_args *a)
         case 2: a->normals = parse_choice(arg, value, NORMALS, COUNT(NORMALS)); break;
         case 3: a->specular = parse_choice(arg, value, SPECULARS, COUNT(SPECULARS)); break;
         case 4:
-            if (!parse_size(value, &a->width, &a->height))
+            if (!parse_pair(value, 'x', 1, LUM_MAX_IMAGE_SIZE, &a->width, &a->height))
                 return usage_error("--size: '%s' is not WxH with each in 1..16384%s", value, "");
             break;
         case 5: a->raster = parse_choice(arg, value, RASTERS, COUNT(RASTERS)); break;
@@ -197,7 +186,7 @@ static int parse_render_args(int argc, char **argv, render_args *a)
                 return usage_error("--aov-light: '%s' is not a light number in 0..63%s", value, "");
             break;
         case 9:
-            if (!parse_point(value, &a->probe_x, &a->probe_y))
+            if (!parse_pair(value, ',', 0, LUM_MAX_IMAGE_SIZE - 1, &a->probe_x, &a->probe_y))
                 return usage_error("--probe: '%s' is not X,Y (a pixel, 0,0 at the top left)%s",
                                    value, "");
             a->probe = true;

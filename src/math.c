@@ -8,13 +8,12 @@ static const float DEG_TO_RAD = 3.14159265358979323846f / 180.0f;
 float lum_vec3_length(lum_vec3 v)
 {
     /* |v| = s * |v / s| with s the largest magnitude: v / s has components in [-1, 1],
-     * so squaring neither underflows (v ~ 1e-40) nor overflows (v ~ 1e30). */
+     * so squaring neither underflows (v ~ 1e-40) nor overflows (v ~ 1e30). Dividing, not
+     * multiplying by 1 / s, which overflows for a denormal s. */
     float s = fmaxf(fabsf(v.x), fmaxf(fabsf(v.y), fabsf(v.z)));
     if (!(s > 0.0f) || !isfinite(s))
         return s > 0.0f ? s : 0.0f;
-    lum_vec3 u = lum_vec3_scale(v, 1.0f / s);
-    if (!isfinite(u.x) || !isfinite(u.y) || !isfinite(u.z)) /* 1 / denormal overflowed */
-        u = (lum_vec3){v.x / s, v.y / s, v.z / s};
+    lum_vec3 u = {v.x / s, v.y / s, v.z / s};
     return s * sqrtf(lum_vec3_dot(u, u));
 }
 
