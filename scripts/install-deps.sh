@@ -13,8 +13,13 @@ else
 fi
 command -v cc >/dev/null 2>&1 || need+=(gcc)
 command -v make >/dev/null 2>&1 || need+=(make)
-# Extra packages named on the command line (for example valgrind for .ci/run).
-for p in "$@"; do dpkg -s "$p" >/dev/null 2>&1 || need+=("$p"); done
+# Extra packages named on the command line (Debian names): for example valgrind for .ci/run,
+# or imagemagick, optional, whose montage scripts/gallery.sh (make gallery) uses.
+for p in "$@"; do
+  # ImageMagick counts as present wherever montage runs, Debian or not.
+  [ "$p" = imagemagick ] && command -v montage >/dev/null 2>&1 && continue
+  dpkg -s "$p" >/dev/null 2>&1 || need+=("$p")
+done
 [ ${#need[@]} -eq 0 ] && exit 0
 
 if command -v apt-get >/dev/null 2>&1; then
@@ -31,5 +36,9 @@ else
   echo "lumina: missing: ${need[*]} (Debian names). Install libpng (>= 1.6) and cmocka (>= 1.1)" \
        "development packages and pkg-config with your system's package manager:" \
        "Fedora: dnf install libpng-devel libcmocka-devel pkgconf; macOS: brew install libpng cmocka pkg-config" >&2
+  case " ${need[*]} " in
+    *" imagemagick "*) echo "lumina: and for imagemagick (make gallery): Fedora: dnf install ImageMagick;" \
+                            "macOS: brew install imagemagick" >&2 ;;
+  esac
   exit 1
 fi

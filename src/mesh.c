@@ -232,6 +232,38 @@ bool lum_mesh_sphere(lum_mesh *out, float radius, int parallels, int meridians, 
     return true;
 }
 
+/* Vertex (i, j) of lum_mesh_sphere's grid sits at latitude u = pi/2 - theta and longitude
+ * v = phi, so sin u = cos theta and cos u = sin theta; the colour formula is the lab's,
+ * written in its own u and v. The seam column j = meridians takes j = 0's v, as the
+ * positions do, so the duplicated seam vertices carry identical colours. */
+bool lum_mesh_sphere_lab09_colors(lum_mesh *sphere, int parallels, int meridians,
+                                  lum_error *err)
+{
+    if (!check_count("sphere", "parallels", parallels, 2, err) ||
+        !check_count("sphere", "meridians", meridians, 3, err))
+        return false;
+    const long long expected = ((long long)parallels + 1) * ((long long)meridians + 1);
+    if (sphere->vertex_count != expected)
+        return lum_fail(err, LUM_EXIT_BAD_INPUT, NULL, 0, 0,
+                        "sphere colours: a %d x %d sphere has %lld vertices, the mesh has %d",
+                        parallels, meridians, expected, sphere->vertex_count);
+    lum_vec4 *colors = alloc_zeroed((size_t)sphere->vertex_count, sizeof *colors);
+    if (!colors)
+        return lum_fail_oom(err, NULL);
+    for (int i = 0; i <= parallels; i++) {
+        const double u = PI / 2.0 - PI * i / parallels;
+        for (int j = 0; j <= meridians; j++) {
+            const double v = 2.0 * PI * (j % meridians) / meridians;
+            colors[i * (meridians + 1) + j] =
+                (lum_vec4){(float)(0.96 + 0.1 * sin(u) * cos(v)),
+                           (float)(0.71 + 0.1 * cos(u) * sin(v)), 0.1f, 1.0f};
+        }
+    }
+    free(sphere->colors);
+    sphere->colors = colors;
+    return true;
+}
+
 /* ---- cylinder ---- */
 
 /* The unit circle point at segment k of n, with k = n giving exactly k = 0. */

@@ -44,8 +44,12 @@ static bool build_object_mesh(const lum_scene_object *o, lum_mesh *mesh,
     switch (o->kind) {
     case LUM_OBJECT_CUBE: return lum_mesh_cube(mesh, o->size, err);
     case LUM_OBJECT_SPHERE:
-        return lum_mesh_sphere(mesh, o->radius, o->parallels, o->meridians, o->noise,
-                               o->noise_axis, o->seed, err);
+        if (!lum_mesh_sphere(mesh, o->radius, o->parallels, o->meridians, o->noise,
+                             o->noise_axis, o->seed, err))
+            return false;
+        /* The lab 09_3 colours are a formula over the sphere's grid (mesh.h). */
+        return o->colors != LUM_SPHERE_COLORS_LAB09_3 ||
+               lum_mesh_sphere_lab09_colors(mesh, o->parallels, o->meridians, err);
     case LUM_OBJECT_CYLINDER:
         return lum_mesh_cylinder(mesh, o->radius, o->height, o->segments, o->caps, err);
     case LUM_OBJECT_CONE: return lum_mesh_cone(mesh, o->radius, o->height, o->segments, o->caps, err);

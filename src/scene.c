@@ -462,6 +462,8 @@ static const word COLOR_MATERIAL_WORDS[] = {
     {"ambient", LUM_COLOR_MATERIAL_AMBIENT}, {"diffuse", LUM_COLOR_MATERIAL_DIFFUSE},
     {"specular", LUM_COLOR_MATERIAL_SPECULAR},
     {"ambient_and_diffuse", LUM_COLOR_MATERIAL_AMBIENT_AND_DIFFUSE}};
+static const word SPHERE_COLORS_WORDS[] = {
+    {"none", LUM_SPHERE_COLORS_NONE}, {"lab09_3", LUM_SPHERE_COLORS_LAB09_3}};
 static const word KIND_WORDS[] = {
     {"cube", LUM_OBJECT_CUBE}, {"sphere", LUM_OBJECT_SPHERE}, {"cylinder", LUM_OBJECT_CYLINDER},
     {"cone", LUM_OBJECT_CONE}, {"plane", LUM_OBJECT_PLANE},   {"obj", LUM_OBJECT_OBJ}};
@@ -1028,6 +1030,17 @@ static bool obj_seed(parser *p, const statement *s)
     return true;
 }
 
+/* The sphere's vertex colours, by name: the colours are a formula over the sphere's grid,
+ * so a named set is all a scene needs (mesh.c computes them when the mesh is built). */
+static bool obj_colors(parser *p, const statement *s)
+{
+    int v;
+    if (!parse_choice(p, s, SPHERE_COLORS_WORDS, COUNT(SPHERE_COLORS_WORDS), &v))
+        return false;
+    current_object(p)->colors = (lum_sphere_colors)v;
+    return true;
+}
+
 /* Relative paths join the scene's folder (the directory part of its name). No file access. */
 static bool obj_file(parser *p, const statement *s)
 {
@@ -1185,6 +1198,7 @@ static const keyword OBJECT_KEYWORDS[] = {
     {"caps", obj_caps, KIND(LUM_OBJECT_CYLINDER) | KIND(LUM_OBJECT_CONE)},
     {"noise", obj_noise, KIND(LUM_OBJECT_SPHERE)},
     {"seed", obj_seed, KIND(LUM_OBJECT_SPHERE)},
+    {"colors", obj_colors, KIND(LUM_OBJECT_SPHERE)},
     {"file", obj_file, KIND(LUM_OBJECT_OBJ)},
     {"material", obj_material, ALL_KINDS},
     {"color_material", obj_color_material, ALL_KINDS},
@@ -1329,6 +1343,7 @@ static bool open_object(parser *p, const statement *s)
     o->noise = 0.0f;
     o->noise_axis = LUM_NOISE_RADIAL;
     o->seed = 1;
+    o->colors = LUM_SPHERE_COLORS_NONE;
     o->material = -1;
     o->color_material = LUM_COLOR_MATERIAL_NONE;
     o->model = lum_mat4_identity();

@@ -308,6 +308,83 @@ static void test_sphere_noise_moves_along_the_axis_within_the_amplitude(void **s
 
 /* ---- cylinder, cone, plane ---- */
 
+/* ---- the lab 09_3 sphere colours ---- */
+
+/* Vertex (i, j) at latitude u = pi/2 - pi i / parallels and longitude v = 2 pi j / meridians
+ * has the lab's colour (0.96 + 0.1 sin u cos v, 0.71 + 0.1 cos u sin v, 0.1, 1), within the
+ * float rounding of the result (EPS); the seam column repeats column 0 exactly. */
+static void test_sphere_lab09_colors_follow_the_formula(void **state)
+{
+    (void)state;
+    const double pi = 3.14159265358979323846;
+    const int parallels = 30, meridians = 30;
+    lum_mesh m;
+    lum_error err = {0};
+    assert_true(
+        lum_mesh_sphere(&m, 50.0f, parallels, meridians, 0.0f, LUM_NOISE_RADIAL, 1, &err));
+    assert_null(m.colors);
+    assert_true(lum_mesh_sphere_lab09_colors(&m, parallels, meridians, &err));
+    assert_non_null(m.colors);
+    for (int i = 0; i <= parallels; i++)
+        for (int j = 0; j <= meridians; j++) {
+            const double u = pi / 2 - pi * i / parallels, v = 2 * pi * j / meridians;
+            const lum_vec4 c = m.colors[i * (meridians + 1) + j];
+            assert_near(c.x, (float)(0.96 + 0.1 * sin(u) * cos(v)), EPS);
+            assert_near(c.y, (float)(0.71 + 0.1 * cos(u) * sin(v)), EPS);
+            assert_true(c.z == 0.1f && c.w == 1.0f);
+        }
+    for (int i = 0; i <= parallels; i++) {
+        const lum_vec4 a = m.colors[i * (meridians + 1)];
+        const lum_vec4 b = m.colors[i * (meridians + 1) + meridians];
+        assert_true(a.x == b.x && a.y == b.y && a.z == b.z && a.w == b.w);
+    }
+    /* Hand-checked points: the +z pole (u = pi/2) at v = 0 is (0.96 + 0.1, 0.71) = (1.06, 0.71);
+     * vertex (10, 5), u = pi/2 - pi/3 = pi/6 and v = pi/3, is
+     * (0.96 + 0.1 * 0.5 * 0.5, 0.71 + 0.1 * (sqrt 3 / 2)^2) = (0.985, 0.785). */
+    assert_near(m.colors[0].x, 1.06f, EPS);
+    assert_near(m.colors[0].y, 0.71f, EPS);
+    assert_near(m.colors[10 * (meridians + 1) + 5].x, 0.985f, EPS);
+    assert_near(m.colors[10 * (meridians + 1) + 5].y, 0.785f, EPS);
+    lum_mesh_free(&m);
+}
+
+/* The colours follow the grid, not the position: noise leaves them as they are. Calling
+ * again replaces the array (no leak under the sanitizers). */
+static void test_sphere_lab09_colors_ignore_noise_and_replace(void **state)
+{
+    (void)state;
+    lum_mesh plain, noisy;
+    lum_error err = {0};
+    assert_true(lum_mesh_sphere(&plain, 50.0f, 6, 9, 0.0f, LUM_NOISE_RADIAL, 1, &err));
+    assert_true(lum_mesh_sphere(&noisy, 50.0f, 6, 9, 2.5f, LUM_NOISE_Z, 1, &err));
+    assert_true(lum_mesh_sphere_lab09_colors(&plain, 6, 9, &err));
+    assert_true(lum_mesh_sphere_lab09_colors(&noisy, 6, 9, &err));
+    assert_true(lum_mesh_sphere_lab09_colors(&noisy, 6, 9, &err));
+    assert_memory_equal(plain.colors, noisy.colors,
+                        (size_t)plain.vertex_count * sizeof *plain.colors);
+    lum_mesh_free(&plain);
+    lum_mesh_free(&noisy);
+}
+
+/* A grid that does not match the mesh is bad input (status 2), and the mesh is untouched. */
+static void test_sphere_lab09_colors_reject_a_mismatched_grid(void **state)
+{
+    (void)state;
+    lum_mesh m;
+    lum_error err = {0};
+    assert_true(lum_mesh_sphere(&m, 1.0f, 8, 16, 0.0f, LUM_NOISE_RADIAL, 1, &err));
+    assert_false(lum_mesh_sphere_lab09_colors(&m, 8, 15, &err)); /* 9 x 16, not 9 x 17 */
+    assert_int_equal(err.status, LUM_EXIT_BAD_INPUT);
+    assert_non_null(strstr(err.message, "144 vertices"));
+    assert_null(m.colors);
+    memset(&err, 0, sizeof err);
+    assert_false(lum_mesh_sphere_lab09_colors(&m, 1, 16, &err)); /* parallels below 2 */
+    assert_int_equal(err.status, LUM_EXIT_BAD_INPUT);
+    assert_null(m.colors);
+    assert_int_equal(m.vertex_count, 9 * 17);
+    lum_mesh_free(&m);
+}
+
 static void test_cylinder_counts_and_normals(void **state)
 {
     (void)state;
@@ -675,6 +752,9 @@ int main(void)
         cmocka_unit_test(test_sphere_noise_is_deterministic_per_seed),
         cmocka_unit_test(test_sphere_noise_keeps_seam_and_poles_closed),
         cmocka_unit_test(test_sphere_noise_moves_along_the_axis_within_the_amplitude),
+        cmocka_unit_test(test_sphere_lab09_colors_follow_the_formula),
+        cmocka_unit_test(test_sphere_lab09_colors_ignore_noise_and_replace),
+        cmocka_unit_test(test_sphere_lab09_colors_reject_a_mismatched_grid),
         cmocka_unit_test(test_cylinder_counts_and_normals),
         cmocka_unit_test(test_cone_counts_and_side_normals),
         cmocka_unit_test(test_plane_counts_extent_and_normal),

@@ -240,6 +240,31 @@ static void test_full_scene_parses_to_the_expected_values(void **state)
     lum_scene_free(&s);
 }
 
+/* `colors` names a sphere's vertex colours: none by default, lab09_3 the course lab's; the
+ * last one given wins; other kinds reject it (tests/bad/colors_on_cube.scene). */
+static void test_sphere_colors_default_none_and_last_wins(void **state)
+{
+    (void)state;
+    lum_scene s;
+    parse_ok("object sphere {\n}\n"
+             "object sphere {\n  colors lab09_3\n  color_material ambient_and_diffuse\n}\n"
+             "object sphere {\n  colors lab09_3\n  colors none\n}\n",
+             &s);
+    assert_int_equal(s.object_count, 3);
+    assert_int_equal(s.objects[0].colors, LUM_SPHERE_COLORS_NONE);
+    assert_int_equal(s.objects[1].colors, LUM_SPHERE_COLORS_LAB09_3);
+    assert_int_equal(s.objects[1].color_material, LUM_COLOR_MATERIAL_AMBIENT_AND_DIFFUSE);
+    assert_int_equal(s.objects[2].colors, LUM_SPHERE_COLORS_NONE);
+    lum_scene_free(&s);
+
+    lum_error err = {0};
+    assert_false(lum_scene_parse("object sphere {\n  colors lab09_3 lab09_3\n}\n", "t.scene",
+                                 &s, &err));
+    assert_int_equal(err.status, LUM_EXIT_BAD_INPUT);
+    assert_int_equal(err.line, 2);
+    assert_non_null(strstr(err.message, "'colors' takes 1 value"));
+}
+
 static void test_colors_scalar_rgb_and_rgba(void **state)
 {
     (void)state;
@@ -837,6 +862,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_full_scene_parses_to_the_expected_values),
+        cmocka_unit_test(test_sphere_colors_default_none_and_last_wins),
         cmocka_unit_test(test_colors_scalar_rgb_and_rgba),
         cmocka_unit_test(test_directional_lights_from_position_and_direction),
         cmocka_unit_test(test_transforms_apply_in_the_order_listed),

@@ -57,6 +57,18 @@ typedef enum { LUM_NOISE_RADIAL, LUM_NOISE_X, LUM_NOISE_Y, LUM_NOISE_Z } lum_noi
 bool lum_mesh_sphere(lum_mesh *out, float radius, int parallels, int meridians, float noise,
                      lum_noise_axis axis, uint32_t seed, lum_error *err);
 
+/* The vertex colours of the course's lab 09_3 on a sphere built by lum_mesh_sphere with the
+ * same parallels and meridians: with u the latitude and v the longitude of vertex (i, j),
+ *   u = pi/2 - theta = pi/2 - pi i / parallels  (in [-pi/2, pi/2]),  v = phi = 2 pi j / meridians,
+ * the lab's parametrization x = r cos u cos v, y = r cos u sin v, z = r sin u, the colour is
+ *   (0.96 + 0.1 sin u cos v,  0.71 + 0.1 cos u sin v,  0.1,  alpha 1).
+ * It follows the grid, not the (possibly noisy) position. Each pole vertex keeps its own
+ * meridian's v, as the lab's formula gives there. Allocates (or replaces) sphere->colors.
+ * Fails with status 2 when the vertex count does not match the grid, 1 out of memory; the
+ * mesh is left as it was then. */
+bool lum_mesh_sphere_lab09_colors(lum_mesh *sphere, int parallels, int meridians,
+                                  lum_error *err);
+
 /* Cylinder about the z axis from z = -height/2 to height/2, `segments` around, smooth side
  * normals and flat caps (cap vertices are separate, so the rim stays a hard edge). */
 bool lum_mesh_cylinder(lum_mesh *out, float radius, float height, int segments, bool caps,

@@ -38,6 +38,10 @@ typedef enum {
     LUM_OBJECT_OBJ
 } lum_object_kind;
 
+/* Vertex colours a sphere can carry (`colors` in the scene file); they matter only with a
+ * `color_material` other than none. LAB09_3: lum_mesh_sphere_lab09_colors. */
+typedef enum { LUM_SPHERE_COLORS_NONE, LUM_SPHERE_COLORS_LAB09_3 } lum_sphere_colors;
+
 typedef struct {
     lum_object_kind kind;
     float size;                 /* cube edge, plane side (default 1) */
@@ -48,6 +52,7 @@ typedef struct {
     float noise;                /* sphere noise amplitude (default 0) */
     lum_noise_axis noise_axis;  /* default radial */
     uint32_t seed;              /* default 1 */
+    lum_sphere_colors colors;   /* sphere vertex colours (default none) */
     char path[LUM_PATH_MAX];    /* OBJ file, resolved relative to the scene file's folder */
     int material;               /* index into lum_scene.materials, or -1: OpenGL's default */
     lum_color_material color_material; /* default none */

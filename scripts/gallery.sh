@@ -1,0 +1,111 @@
+#!/usr/bin/env bash
+# Render lumina's comparison sets and put each on one labelled contact sheet in out/:
+#   out/gallery_lab09_2.png          the four lab 09_2 modes (per fragment / per vertex,
+#                                    face / averaged normals), the lab's lesson in one image
+#   out/gallery_sphere_shading.png   flat, Gouraud and Phong on a coarse (8 x 16) and a fine
+#                                    (64 x 128) sphere
+#   out/gallery_aov.png            the per-term and raster AOVs of the Phong sphere
+# The frames are rendered by lumina into out/gallery/; the sheets are assembled, and the
+# labels drawn, by ImageMagick's montage (lumina itself draws no text). `make gallery` runs
+# this script; LUMINA=path/to/lumina picks the binary (default ./lumina, built if missing).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+if ! command -v montage >/dev/null 2>&1; then
+  echo "gallery: ImageMagick's montage assembles the sheets, and it is not installed." >&2
+  echo "gallery: install it with: scripts/install-deps.sh imagemagick" >&2
+  echo "gallery:   (Debian/Ubuntu: apt-get install imagemagick;" >&2
+  echo "gallery:    Fedora: dnf install ImageMagick; macOS: brew install imagemagick)" >&2
+  exit 1
+fi
+
+if [ -z "${LUMINA:-}" ]; then
+  [ -x ./lumina ] || make -s lumina
+  LUMINA=./lumina
+fi
+
+frames=out/gallery
+mkdir -p "$frames"
+
+# The common look of every sheet: frames on a light grey ground with a little space between
+# them, each captioned with the label given before it; the title on top. -strip drops the
+# time chunks, so the same frames give the same sheet.
+sheet() { # sheet OUT TILE TITLE [-label TEXT FRAME]...
+  local out=$1 tile=$2 title=$3
+  shift 3
+  montage -font DejaVu-Sans -pointsize 16 -background '#d0d0d0' -fill black \
+    -title "$title" -geometry +4+4 -tile "$tile" "$@" -strip "$out"
+  echo "wrote $out"
+}
+
+render() { # render SCENE OUT [lumina options]...
+  local scene=$1 out=$2
+  shift 2
+  "$LUMINA" render "$scene" -o "$out" "$@"
+}
+
+# ---- lab 09_2: the four modes ----
+# Rows: lit per fragment (Phong shading, shininess 100), per vertex (Gouraud, shininess 1);
+# columns: one normal per face, averaged corner normals. Rendered at the lab's 1200 x 900,
+# and the sheet shows the middle 480 x 360 of each (the cube is about 200 pixels across).
+lab09_2_sheet() {
+  local args=()
+  local row col
+  for row in fragment vertex; do
+    for col in face averaged; do
+      local name=lab09_2_cube_${row}_${col}
+      render "scenes/$name.scene" "$frames/$name.png"
+      local what normals
+      if [ "$row" = fragment ]; then what="lit per fragment (Phong), shininess 100"
+      else what="lit per vertex (Gouraud), shininess 1"; fi
+      if [ "$col" = face ]; then normals="face normals"; else normals="averaged corner normals"; fi
+      args+=(-label "$what"$'\n'"$normals" "$frames/$name.png[480x360+360+270]")
+    done
+  done
+  sheet out/gallery_lab09_2.png 2x2 \
+    "Lab 09_2: one cube lit four ways" \
+    "${args[@]}"
+}
+
+# ---- the sphere in flat, Gouraud and Phong shading, coarse and fine ----
+sphere_sheet() {
+  local args=()
+  local tess mode
+  for tess in coarse fine; do
+    for mode in flat gouraud phong; do
+      local out=$frames/sphere_${tess}_${mode}.png
+      render "scenes/sphere_$tess.scene" "$out" --shading "$mode" --size 400x300
+      local grid
+      if [ "$tess" = coarse ]; then grid="8 x 16"; else grid="64 x 128"; fi
+      args+=(-label "$mode, $grid" "$out")
+    done
+  done
+  sheet out/gallery_sphere_shading.png 3x2 \
+    "Flat, Gouraud and Phong shading on a coarse and a fine sphere" "${args[@]}"
+}
+
+# ---- the per-term AOVs of one scene ----
+# The Phong sphere under its three lights (scenes/sphere_phong.scene) with `--aov all`:
+# the image, then the four terms that add up to it, the factors of the spot light (light 2),
+# and the geometric views. The depth AOV is 16-bit grey and is shown as it is.
+aov_sheet() {
+  local base=$frames/aov_sphere
+  render scenes/sphere_phong.scene "$base.png" --size 320x240 --aov all --aov-light 2 >/dev/null
+  local args=(-label "image (the sum, clamped)" "$base.png")
+  local name
+  for name in emission ambient diffuse specular attenuation spot normal depth overdraw \
+              triangles wireframe; do
+    local label=$name
+    case $name in
+      attenuation|spot) label="$name (light 2)" ;;
+      overdraw) label="overdraw (green: 2)" ;;
+    esac
+    args+=(-label "$label" "$base.$name.png")
+  done
+  sheet out/gallery_aov.png 4x3 \
+    "One render taken apart: the terms of the equation and what the rasterizer did" "${args[@]}"
+}
+
+lab09_2_sheet
+sphere_sheet
+aov_sheet
