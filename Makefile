@@ -14,17 +14,17 @@ WERROR  ?= 0
 # -ffp-contract=off: no fused multiply-add contraction, so pixels are the same on every
 # compiler and CPU (golden values and thread-count invariance depend on it).
 CFLAGS  ?= -O2
-CFLAGS  += -std=c11 -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
+override CFLAGS += -std=c11 -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
            -ffp-contract=off -Iinclude -MMD -MP
 LDLIBS  += -lm -lpthread
 
 ifeq ($(WERROR),1)
-CFLAGS  += -Werror
+override CFLAGS += -Werror
 endif
 
 ifeq ($(SANITIZE),1)
 BUILD   := build/sanitize
-CFLAGS  += -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
+override CFLAGS += -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
 LDFLAGS += -fsanitize=address,undefined
 else
 BUILD   := build/release

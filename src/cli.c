@@ -3,6 +3,7 @@
  * usage or input, 1 for anything else; every message is one line on stderr. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -69,7 +70,7 @@ static int usage_error(const char *fmt, const char *a, const char *b)
 {
     fprintf(stderr, "lumina: ");
     fprintf(stderr, fmt, a, b);
-    fprintf(stderr, "\n(see `lumina render --help`)\n");
+    fprintf(stderr, " (see lumina render --help)\n");
     return LUM_EXIT_BAD_INPUT;
 }
 
@@ -295,7 +296,19 @@ static int command_render(int argc, char **argv)
     }
 
     bool ok = true;
-    if (a.probe && (a.probe_x >= scene.width || a.probe_y >= scene.height))
+    /* The overrides are checked like the scene's own values, before anything is written. */
+    lum_mat4 projection = lum_scene_projection_matrix(&scene);
+    for (int k = 0; k < 16; k++)
+        if (ok && !isfinite(projection.m[k]))
+            ok = lum_fail(&err, LUM_EXIT_BAD_INPUT, scene.source, 0, 0,
+                          "the camera's projection overflows at size %dx%d", scene.width,
+                          scene.height);
+    for (int k = LUM_AOV_ATTENUATION; ok && k <= LUM_AOV_SPOT; k++)
+        if (a.aov[k] && a.aov_light >= scene.light_count)
+            ok = lum_fail(&err, LUM_EXIT_BAD_INPUT, NULL, 0, 0,
+                          "--aov-light %d: the scene has %d light(s)", a.aov_light,
+                          scene.light_count);
+    if (ok && a.probe && (a.probe_x >= scene.width || a.probe_y >= scene.height))
         ok = lum_fail(&err, LUM_EXIT_BAD_INPUT, NULL, 0, 0, "--probe %d,%d is outside the %dx%d image",
                       a.probe_x, a.probe_y, scene.width, scene.height);
 

@@ -9,10 +9,10 @@
 
 #include <float.h>
 
-/* Below this w a vertex is "at the eye": dividing by it would overflow. Any standard
- * projection keeps w >= near > 0 inside the near plane, so this plane only cuts geometry a
- * custom vertex shader places at or behind the eye. */
-#define LUM_CLIP_W_MIN 1e-12f
+/* Below this w a vertex is "at the eye": 1/w would overflow a float. Any standard projection
+ * keeps w >= near > 0 inside the near plane, so this plane only cuts geometry a custom
+ * vertex shader places at or behind the eye. */
+#define LUM_CLIP_W_MIN 1e-30f
 
 enum { PLANE_NEAR, PLANE_FAR, PLANE_W, PLANE_POS_X, PLANE_NEG_X, PLANE_POS_Y, PLANE_NEG_Y,
        PLANE_COUNT };
@@ -27,16 +27,20 @@ lum_clip_planes lum_clip_planes_for_viewport(int width, int height, bool finite_
     };
 }
 
-static float plane_distance(int plane, const lum_clip_planes *cp, lum_vec4 p)
+/* In double: with coordinates of 1e12 and more a float distance (and the intersection
+ * below) would round a new vertex past a plane already clipped against, out of the guard
+ * band that keeps the edge functions within 64 bits. */
+static double plane_distance(int plane, const lum_clip_planes *cp, lum_vec4 v)
 {
+    double x = v.x, y = v.y, z = v.z, w = v.w;
     switch (plane) {
-    case PLANE_NEAR: return p.z;
-    case PLANE_FAR: return p.w - p.z;
-    case PLANE_W: return p.w - LUM_CLIP_W_MIN;
-    case PLANE_POS_X: return cp->guard_x * p.w - p.x;
-    case PLANE_NEG_X: return cp->guard_x * p.w + p.x;
-    case PLANE_POS_Y: return cp->guard_y * p.w - p.y;
-    default: return cp->guard_y * p.w + p.y;
+    case PLANE_NEAR: return z;
+    case PLANE_FAR: return w - z;
+    case PLANE_W: return w - LUM_CLIP_W_MIN;
+    case PLANE_POS_X: return cp->guard_x * w - x;
+    case PLANE_NEG_X: return cp->guard_x * w + x;
+    case PLANE_POS_Y: return cp->guard_y * w - y;
+    default: return cp->guard_y * w + y;
     }
 }
 
@@ -49,17 +53,18 @@ static bool plane_enabled(int plane, const lum_clip_planes *cp)
  *   t = d_in / (d_in - d_out),  v = inside + t (outside - inside).
  * Always called with the inside vertex first, so both triangles sharing an edge compute
  * the same bits. */
-static lum_clip_vertex intersect(const lum_clip_vertex *inside, float d_in,
-                                 const lum_clip_vertex *outside, float d_out, int varying_count)
+static lum_clip_vertex intersect(const lum_clip_vertex *inside, double d_in,
+                                 const lum_clip_vertex *outside, double d_out, int varying_count)
 {
-    float t = d_in / (d_in - d_out);
+    double t = d_in / (d_in - d_out);
     lum_clip_vertex r;
     const float *a = &inside->position.x, *b = &outside->position.x;
     float *o = &r.position.x;
     for (int k = 0; k < 4; k++)
-        o[k] = a[k] + t * (b[k] - a[k]);
+        o[k] = (float)(a[k] + t * ((double)b[k] - a[k]));
     for (int k = 0; k < varying_count; k++)
-        r.varyings[k] = inside->varyings[k] + t * (outside->varyings[k] - inside->varyings[k]);
+        r.varyings[k] = (float)(inside->varyings[k] +
+                                t * ((double)outside->varyings[k] - inside->varyings[k]));
     for (int k = varying_count; k < LUM_MAX_VARYINGS; k++)
         r.varyings[k] = 0.0f;
     return r;
@@ -72,9 +77,9 @@ static int clip_polygon_to_plane(int plane, const lum_clip_planes *cp, const lum
     int m = 0;
     for (int i = 0; i < n; i++) {
         const lum_clip_vertex *cur = &in[i], *next = &in[(i + 1) % n];
-        float d_cur = plane_distance(plane, cp, cur->position);
-        float d_next = plane_distance(plane, cp, next->position);
-        bool cur_in = d_cur >= 0.0f, next_in = d_next >= 0.0f;
+        double d_cur = plane_distance(plane, cp, cur->position);
+        double d_next = plane_distance(plane, cp, next->position);
+        bool cur_in = d_cur >= 0.0, next_in = d_next >= 0.0;
         if (cur_in && next_in) {
             out[m++] = *next;
         } else if (cur_in) {
@@ -96,7 +101,7 @@ int lum_clip_triangle(const lum_clip_vertex *const in[3], const lum_clip_planes 
     for (int v = 0; v < 3; v++) {
         unsigned code = 0;
         for (int p = 0; p < PLANE_COUNT; p++)
-            if (plane_enabled(p, planes) && !(plane_distance(p, planes, in[v]->position) >= 0.0f))
+            if (plane_enabled(p, planes) && !(plane_distance(p, planes, in[v]->position) >= 0.0))
                 code |= 1u << p;
         outside_all &= code;
         outside_any |= code;

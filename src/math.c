@@ -1,8 +1,6 @@
 /* math.c: vectors and 4x4 matrices (column-major, column vectors, as OpenGL). */
 #include "lumina/math.h"
 
-#include <float.h>
-
 static const float DEG_TO_RAD = 3.14159265358979323846f / 180.0f;
 
 float lum_vec3_length(lum_vec3 v)
@@ -163,24 +161,26 @@ lum_mat4 lum_mat4_ortho(float left, float right, float bottom, float top, float 
 bool lum_mat4_normal_matrix(const lum_mat4 *m, lum_mat3 *out)
 {
     /* (M^-1)^T of the upper 3x3 is cofactor(M) / det(M); the cofactor matrix alone is
-     * already the transposed adjugate, so no explicit transpose is needed. */
+     * already the transposed adjugate, so no explicit transpose is needed. In double: the
+     * determinant of a scale by 1e13 (1e39) is beyond a float. */
     const float *a = m->m;
-    float m00 = a[0], m01 = a[4], m02 = a[8];
-    float m10 = a[1], m11 = a[5], m12 = a[9];
-    float m20 = a[2], m21 = a[6], m22 = a[10];
-    float c00 = m11 * m22 - m12 * m21, c01 = m12 * m20 - m10 * m22, c02 = m10 * m21 - m11 * m20;
-    float c10 = m02 * m21 - m01 * m22, c11 = m00 * m22 - m02 * m20, c12 = m01 * m20 - m00 * m21;
-    float c20 = m01 * m12 - m02 * m11, c21 = m02 * m10 - m00 * m12, c22 = m00 * m11 - m01 * m10;
-    float det = m00 * c00 + m01 * c01 + m02 * c02;
-    if (!(fabsf(det) > FLT_MIN) || !isfinite(det)) {
+    double m00 = a[0], m01 = a[4], m02 = a[8];
+    double m10 = a[1], m11 = a[5], m12 = a[9];
+    double m20 = a[2], m21 = a[6], m22 = a[10];
+    double c00 = m11 * m22 - m12 * m21, c01 = m12 * m20 - m10 * m22, c02 = m10 * m21 - m11 * m20;
+    double c10 = m02 * m21 - m01 * m22, c11 = m00 * m22 - m02 * m20, c12 = m01 * m20 - m00 * m21;
+    double c20 = m01 * m12 - m02 * m11, c21 = m02 * m10 - m00 * m12, c22 = m00 * m11 - m01 * m10;
+    double det = m00 * c00 + m01 * c01 + m02 * c02;
+    if (!(fabs(det) > 0.0) || !isfinite(det)) {
         *out = (lum_mat3){{1, 0, 0, 0, 1, 0, 0, 0, 1}};
         return false;
     }
-    float inv = 1.0f / det;
+    double inv = 1.0 / det;
     /* out[row][col] = c[row][col] / det, stored column-major */
-    out->m[0] = c00 * inv; out->m[3] = c01 * inv; out->m[6] = c02 * inv;
-    out->m[1] = c10 * inv; out->m[4] = c11 * inv; out->m[7] = c12 * inv;
-    out->m[2] = c20 * inv; out->m[5] = c21 * inv; out->m[8] = c22 * inv;
+    const double c[3][3] = {{c00, c01, c02}, {c10, c11, c12}, {c20, c21, c22}};
+    for (int row = 0; row < 3; row++)
+        for (int col = 0; col < 3; col++)
+            out->m[col * 3 + row] = (float)(c[row][col] * inv);
     return true;
 }
 

@@ -14,6 +14,12 @@
 
 #define BLOCK 8
 
+/* The largest depth a fragment stores: the float just below 1, the cleared value. Geometry
+ * on the far plane, or too distant for a float z/w to tell from it under an infinite far
+ * plane (1 - near/d rounds to 1 beyond about 1e7 near), still passes LESS against a clear
+ * background instead of vanishing. */
+#define DEPTH_MAX 0x1.fffffep-1f
+
 /* Bit (j * 8 + i) of a block mask is pixel (bx + i, by + j). */
 typedef uint64_t block_mask;
 
@@ -171,7 +177,7 @@ static block_mask shade_block(lum_framebuffer *fb, const lum_setup_triangle *t,
         lum_raster_barycentrics(t, x, y, l);
         /* Depth is linear in screen space: z = sum lambda_k z_k (GL 2.1 section 3.5.1). */
         float z = l[0] * t->z[0] + l[1] * t->z[1] + l[2] * t->z[2];
-        z = z < 0.0f ? 0.0f : z > 1.0f ? 1.0f : z;
+        z = z < 0.0f ? 0.0f : z < DEPTH_MAX ? z : DEPTH_MAX;
         float *stored = &fb->depth[(size_t)y * fb->width + x];
         if (depth.depth_test && !(z < *stored))
             continue;

@@ -143,14 +143,14 @@ static bool draw_object(const frame *f, const lum_scene_object *o, lum_error *er
     int obj_material_count = 0;
     lum_vertex_in *vertices = NULL;
     bool ok = build_object_mesh(o, &built, &obj_materials, &obj_material_count, err);
-    if (!ok && err && !err->file[0]) { /* a shape's error: point at the object's statement */
-        snprintf(err->file, sizeof err->file, "%s", f->scene->source);
-        err->line = o->line;
-    }
     const lum_mesh *mesh = &built;
     if (ok && f->scene->options.normals == LUM_NORMALS_FACE) {
         ok = lum_mesh_with_face_normals(&built, &faceted, err);
         mesh = &faceted;
+    }
+    if (!ok && err && !err->file[0]) { /* a mesh's error: point at the object's statement */
+        snprintf(err->file, sizeof err->file, "%s", f->scene->source);
+        err->line = o->line;
     }
     if (ok && !(vertices = vertex_inputs(mesh)))
         ok = lum_fail_oom(err, NULL);

@@ -87,6 +87,15 @@ lum_setup_result lum_setup(lum_setup_triangle *t, const lum_clip_vertex *a,
         t->varyings[k] = v[k]->varyings;
     }
 
+    /* Clipping keeps every vertex within the guard band, up to the rounding of the new
+     * vertices to float; a vertex beyond twice the band (which the 64-bit bound in raster.h
+     * still covers) can only come from that rounding at absurd magnitudes: drop the
+     * triangle rather than risk the edge functions' range. */
+    const double limit = 2.0 * LUM_GUARD_BAND_PIXELS;
+    for (int k = 0; k < 3; k++)
+        if (!(fabs(t->wx[k]) <= limit && fabs(t->wy[k]) <= limit))
+            return LUM_SETUP_OUTSIDE_VIEWPORT;
+
     /* Twice the signed area, y down: negative for triangles counter-clockwise on screen. */
     double area2;
     double min_x, max_x, min_y, max_y;

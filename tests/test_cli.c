@@ -223,10 +223,11 @@ static void test_help_and_version(void **state)
 {
     (void)state;
     char err[4096];
-    assert_int_equal(run("--help", err, sizeof err), 0);
-    assert_int_equal(run("render --help", err, sizeof err), 0);
-    assert_int_equal(run("--version", err, sizeof err), 0);
-    assert_string_equal(err, "");
+    const char *commands[] = {"--help", "render --help", "--version"};
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++) {
+        assert_int_equal(run(commands[i], err, sizeof err), 0);
+        assert_string_equal(err, "");
+    }
 }
 
 /* A good render writes the PNG (and nothing beside it), with overrides accepted. */

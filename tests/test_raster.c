@@ -242,7 +242,8 @@ static void test_fan_watertight(void **state)
 }
 
 /* Two triangles sharing an edge at random sub-pixel positions: their union is covered
- * exactly once (exact), for 500 seeded quads. */
+ * exactly once (exact), for 500 seeded quads: no pixel twice, and exactly the pixels the
+ * reference gives either triangle (no holes). */
 static void test_shared_edge_random_quads(void **state)
 {
     (void)state;
@@ -263,8 +264,52 @@ static void test_shared_edge_random_quads(void **state)
         target_init(&t, W, H);
         draw_window_triangles(&t, tris, 2, LUM_RASTER_FIXED, 8);
         assert_int_equal(count_value(&t, 2), 0);
+        int64_t sx[2][3], sy[2][3];
+        for (int k = 0; k < 6; k++) {
+            sx[k / 3][k % 3] = lum_snap(tris[k][0], 8);
+            sy[k / 3][k % 3] = lum_snap(tris[k][1], 8);
+        }
+        for (int y = 0; y < H; y++)
+            for (int x = 0; x < W; x++)
+                assert_int_equal(t.count[y * W + x], reference_covers(sx[0], sy[0], 8, x, y) ||
+                                                         reference_covers(sx[1], sy[1], 8, x, y));
         target_free(&t);
     }
+}
+
+/* Huge triangles: clip-space vertices at +-1e5, +-1e9 and +-1e12 times w (w = 1 and 7)
+ * around the view go through guard-band clipping in double: every pixel of the 64x64
+ * viewport is covered exactly once, with no overflow (the sanitizer build checks that). */
+static void test_huge_triangle_covers_viewport_once(void **state)
+{
+    (void)state;
+    const double scales[] = {1e5, 3e4 * 16, 1e9, 1e12};
+    for (size_t s = 0; s < sizeof scales / sizeof scales[0]; s++)
+        for (int wi = 0; wi < 2; wi++) {
+            float w = wi ? 7.0f : 1.0f, g = (float)scales[s];
+            lum_vertex_in v[3] = {0};
+            const float xy[3][2] = {{-g, -g}, {g, -g}, {0.1f, g}};
+            for (int k = 0; k < 3; k++) {
+                v[k].position = (lum_vec3){xy[k][0] * w, xy[k][1] * w, 0.5f * w};
+                v[k].color.x = w;
+            }
+            uint32_t idx[3] = {0, 1, 2};
+            target t;
+            target_init(&t, W, H);
+            lum_draw_call call = {
+                .vertices = v, .vertex_count = 3, .indices = idx, .triangle_count = 1,
+                .program = counting_program(&t.u, LUM_INTERP_SMOOTH), .raster = LUM_RASTER_FIXED,
+                .subpixel_bits = 8, .finite_far = true,
+                .depth = {.depth_test = false, .depth_write = false},
+            };
+            lum_stats stats = {0};
+            assert_true(lum_draw(&t.fb, &call, &stats, NULL));
+            assert_int_equal(stats.triangles_clipped, 1);
+            if (count_value(&t, 1) != W * H)
+                fail_msg("scale %g, w %g: %d of %d pixels covered once", scales[s], w,
+                         count_value(&t, 1), W * H);
+            target_free(&t);
+        }
 }
 
 /* The real rasterizer against the reference on 3000 seeded random triangles of every size
@@ -476,8 +521,8 @@ static void test_behind_camera_and_nan_draw_nothing(void **state)
     target_free(&t);
 }
 
-/* The float path covers the diagonal square's pixels without NaN and, on this easy case,
- * exactly like the fixed path; cull modes drop the right faces (exact). */
+/* Facing and culling: front faces wind counter-clockwise on screen; cull modes drop the
+ * right ones in both raster paths (exact). */
 static void test_cull_modes(void **state)
 {
     (void)state;
@@ -529,6 +574,7 @@ int main(void)
         cmocka_unit_test(test_top_left_square_diagonal),
         cmocka_unit_test(test_fan_watertight),
         cmocka_unit_test(test_shared_edge_random_quads),
+        cmocka_unit_test(test_huge_triangle_covers_viewport_once),
         cmocka_unit_test(test_matches_reference_rasterizer),
         cmocka_unit_test(test_collinear_after_snapping_draws_nothing),
         cmocka_unit_test(test_depth_test_less),

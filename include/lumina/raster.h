@@ -35,7 +35,8 @@
  * log2(G) + subpixel_bits + 1 = 16 + 8 + 1 = 25 bits, and an edge function (the difference
  * of two products of 26-bit differences) at most 2 * 26 + 1 = 53 bits: exact in int64_t
  * with 10 bits to spare. Triangles reaching further out are clipped against the guard-band
- * planes in clip space (clip.c), never left to overflow. */
+ * planes in clip space (clip.c, in double); setup drops any vertex that rounding still left
+ * beyond 2G (55 bits), so the edge functions never overflow. */
 #define LUM_GUARD_BAND_PIXELS 65536
 
 typedef struct {
