@@ -352,6 +352,61 @@ static void test_matches_reference_rasterizer(void **state)
     }
 }
 
+/* The float path (unsnapped single-precision edge functions) on 2000 seeded triangles whose
+ * vertices lie on the 1/256 grid, so that snapping does not move them: it covers exactly
+ * the pixels of the exact reference except where a pixel centre lies within 0.01 px of an
+ * edge but not on it (float rounding of E near 0; the count of such disagreements is
+ * printed). Centres exactly on an edge (distance 0, exact in double on this grid) must
+ * follow the top-left rule like the fixed path. */
+static double distance_to_segment_line(const double a[2], const double b[2], double px,
+                                       double py)
+{
+    double dx = b[0] - a[0], dy = b[1] - a[1];
+    return fabs(dx * (py - a[1]) - dy * (px - a[0])) / hypot(dx, dy);
+}
+
+static void test_float_path_matches_reference_away_from_edges(void **state)
+{
+    (void)state;
+    srand(99);
+    int near_edge_disagreements = 0;
+    for (int iter = 0; iter < 2000; iter++) {
+        double scale = iter % 3 == 0 ? 3 : iter % 3 == 1 ? 25 : 120;
+        double tri[3][2];
+        for (int k = 0; k < 3; k++)
+            for (int c = 0; c < 2; c++)
+                tri[k][c] = iter % 4 == 0 /* on pixel centres: edges through centres, ties */
+                                ? floor(32 + ((rand() % 20001) / 10000.0 - 1.0) * scale) + 0.5
+                                : floor((32 + ((rand() % 20001) / 10000.0 - 1.0) * scale) * 256) /
+                                      256;
+        target t;
+        target_init(&t, W, H);
+        draw_window_triangles(&t, tri, 1, LUM_RASTER_FLOAT, 8);
+        int64_t sx[3], sy[3];
+        for (int k = 0; k < 3; k++) {
+            sx[k] = lum_snap(tri[k][0], 8);
+            sy[k] = lum_snap(tri[k][1], 8);
+        }
+        for (int y = 0; y < H; y++)
+            for (int x = 0; x < W; x++) {
+                int expected = reference_covers(sx, sy, 8, x, y);
+                if (t.count[y * W + x] == expected)
+                    continue;
+                double d = 1e9;
+                for (int k = 0; k < 3; k++)
+                    d = fmin(d, distance_to_segment_line(tri[k], tri[(k + 1) % 3], x + 0.5, y + 0.5));
+                if (d > 0.01 || d == 0.0)
+                    fail_msg("float path, triangle %d: pixel (%d,%d) drawn %d times, reference "
+                             "%d, %.4f px from the nearest edge",
+                             iter, x, y, t.count[y * W + x], expected, d);
+                near_edge_disagreements++;
+            }
+        target_free(&t);
+    }
+    print_message("float path: %d pixels within 0.01 px of an edge differ from the exact rule\n",
+                  near_edge_disagreements);
+}
+
 /* Zero-area after snapping: (0,0), (1/256,100), (2/256,200) are collinear on the grid:
  * no pixel, no FP exception (exact). */
 static void test_collinear_after_snapping_draws_nothing(void **state)
@@ -576,6 +631,7 @@ int main(void)
         cmocka_unit_test(test_shared_edge_random_quads),
         cmocka_unit_test(test_huge_triangle_covers_viewport_once),
         cmocka_unit_test(test_matches_reference_rasterizer),
+        cmocka_unit_test(test_float_path_matches_reference_away_from_edges),
         cmocka_unit_test(test_collinear_after_snapping_draws_nothing),
         cmocka_unit_test(test_depth_test_less),
         cmocka_unit_test(test_perspective_correct_interpolation),
