@@ -35,7 +35,7 @@ static void count_setup_result(lum_setup_result r, lum_stats *stats)
 
 static void draw_piece(lum_framebuffer *fb, const lum_draw_call *call, const lum_clip_vertex *a,
                        const lum_clip_vertex *b, const lum_clip_vertex *c, const float *provoking,
-                       int triangle_id, lum_stats *stats)
+                       int triangle_id, bool clipped, lum_stats *stats)
 {
     double t0 = now(call->measure_time);
     lum_setup_triangle t;
@@ -47,6 +47,7 @@ static void draw_piece(lum_framebuffer *fb, const lum_draw_call *call, const lum
         count_setup_result(r, stats);
         return;
     }
+    t.clipped = clipped;
     lum_raster_triangle(fb, &t, &call->program, call->depth, triangle_id, call->hooks, stats);
     stats->seconds_raster += now(call->measure_time) - t1;
 }
@@ -86,14 +87,14 @@ bool lum_draw(lum_framebuffer *fb, const lum_draw_call *call, lum_stats *stats, 
         }
         const float *provoking = v[2]->varyings;
         if (!clipped) {
-            draw_piece(fb, call, v[0], v[1], v[2], provoking, i, stats);
+            draw_piece(fb, call, v[0], v[1], v[2], provoking, i, false, stats);
             continue;
         }
         stats->triangles_clipped++;
         /* The clipped polygon is convex: a fan from its first vertex covers it exactly. */
         for (int k = 1; k + 1 < n; k++) {
             stats->clip_triangles_out++;
-            draw_piece(fb, call, &poly[0], &poly[k], &poly[k + 1], provoking, i, stats);
+            draw_piece(fb, call, &poly[0], &poly[k], &poly[k + 1], provoking, i, true, stats);
         }
     }
     free(shaded);

@@ -22,6 +22,8 @@ typedef struct {
     double wx[3], wy[3];
     float z[3], inv_w[3], depth;
     float lambda[3], mu[3];
+    bool clipped;
+    float piece_varyings[3][LUM_MAX_VARYINGS]; /* the varyings at the window vertices */
     int varying_count;
     float varyings[LUM_MAX_VARYINGS];
     lum_vertex_in corners[3]; /* the triangle's vertices before clipping, model space */
@@ -55,9 +57,10 @@ static void on_block(void *ctx, const lum_setup_triangle *t, const lum_program *
         p->corners[k] = p->call->vertices[p->call->indices[3 * triangle_id + k]];
     }
     lum_raster_barycentrics(t, p->x, p->y, p->lambda);
-    float q = p->lambda[0] * t->inv_w[0] + p->lambda[1] * t->inv_w[1] + p->lambda[2] * t->inv_w[2];
+    lum_raster_perspective_weights(t, p->lambda, p->mu);
+    p->clipped = t->clipped;
     for (int k = 0; k < 3; k++)
-        p->mu[k] = p->lambda[k] * t->inv_w[k] / q;
+        memcpy(p->piece_varyings[k], t->varyings[k], sizeof p->piece_varyings[k]);
     p->depth = p->lambda[0] * t->z[0] + p->lambda[1] * t->z[1] + p->lambda[2] * t->z[2];
     p->varying_count = prog->varying_count;
     lum_raster_interpolate(t, prog, p->lambda, p->varyings);
@@ -213,10 +216,19 @@ static void print_probe(FILE *out, const probe *p, const lum_scene *scene,
             lit[k] = (lum_vec3){clamp01(s.x), clamp01(s.y), clamp01(s.z)};
             fprintf(out, "  "); put3(out, "clamped at the vertex", lit[k]);
         }
+        if (p->clipped)
+            fprintf(out, "the triangle was clipped: the window vertices above belong to a piece "
+                         "whose new vertices carry colours interpolated in clip space from those "
+                         "of the triangle's vertices\n");
+        for (int k = 0; k < 3; k++) {
+            const float *pc = &p->piece_varyings[k][LUM_LIT_VARYING_COLOR];
+            fprintf(out, "  colour at window vertex %d = (%.6f, %.6f, %.6f)\n", k, pc[0], pc[1],
+                    pc[2]);
+        }
         if (mode == LUM_SHADING_FLAT)
             fprintf(out, "flat: the provoking (last) vertex's colour fills the triangle\n");
         else
-            fprintf(out, "gouraud: the clamped vertex colours interpolated with mu\n");
+            fprintf(out, "gouraud: the window vertices' colours interpolated with mu\n");
         const float *c = &p->varyings[LUM_LIT_VARYING_COLOR];
         color = (lum_vec3){c[0], c[1], c[2]};
         fprintf(out, "  "); put3(out, "interpolated colour", color);

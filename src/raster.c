@@ -107,9 +107,10 @@ void lum_raster_barycentrics(const lum_setup_triangle *t, int x, int y, float la
     }
 }
 
-/* Perspective-correct weights: mu_k = lambda_k q_k / sum_j lambda_j q_j with q_k = 1 / w_k,
- * so that sum mu_k v_k is the perspective-correct value of a varying (GL 2.1 eq. 3.8). */
-static void perspective_weights(const lum_setup_triangle *t, const float lambda[3], float mu[3])
+/* mu_k = lambda_k q_k / sum_j lambda_j q_j with q_k = 1 / w_k, so that sum mu_k v_k is the
+ * perspective-correct value of a varying (GL 2.1 eq. 3.8). */
+void lum_raster_perspective_weights(const lum_setup_triangle *t, const float lambda[3],
+                                    float mu[3])
 {
     float w0 = lambda[0] * t->inv_w[0], w1 = lambda[1] * t->inv_w[1], w2 = lambda[2] * t->inv_w[2];
     float inv_q = 1.0f / (w0 + w1 + w2);
@@ -127,7 +128,7 @@ static void interpolate_varyings(const lum_setup_triangle *t, const lum_program 
 {
     float persp[LUM_FRAGMENT_BATCH][3];
     for (int i = 0; i < b->count; i++)
-        perspective_weights(t, lambda[i], persp[i]);
+        lum_raster_perspective_weights(t, lambda[i], persp[i]);
     for (int k = 0; k < p->varying_count; k++) {
         float v0 = t->varyings[0][k], v1 = t->varyings[1][k], v2 = t->varyings[2][k];
         float *out = b->varying[k];

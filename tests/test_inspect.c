@@ -219,6 +219,30 @@ static void test_probe_reports_one_pixel(void **state)
     assert_false(lum_probe_pixel(&scene, 32, 0, stdout, &err));
     assert_int_equal(err.status, LUM_EXIT_BAD_INPUT);
     lum_scene_free(&scene);
+
+    /* A floor reaching behind the camera, lit per vertex: the probed fragment comes from a
+     * clipped piece, and the probe says so and shows the colours it interpolated. The floor
+     * faces the directional light along +y: 0.04 + 0.8 = 0.84 everywhere -> 214. */
+    parse("size 64 64\nshading gouraud\n"
+          "camera {\n  eye 0 1 2\n  target 0 0 0\n  perspective 90 0.1 10\n}\n"
+          "light {\n  position 0 1 0 0\n}\n"
+          "object plane {\n  size 20\n  rotate -90 1 0 0\n}\n",
+          &scene);
+    out = open_memstream(&text, &size);
+    assert_non_null(out);
+    assert_true(lum_probe_pixel(&scene, 32, 60, out, &err));
+    fclose(out);
+    const char *expect_clipped[] = {
+        "the triangle was clipped",
+        "colour at window vertex 2 = (0.840000, 0.840000, 0.840000)",
+        "the image holds (214, 214, 214)",
+    };
+    for (size_t k = 0; k < sizeof expect_clipped / sizeof expect_clipped[0]; k++)
+        if (!strstr(text, expect_clipped[k]))
+            fail_msg("probe output lacks '%s':\n%s", expect_clipped[k], text);
+    free(text);
+    assert_int_equal(err.status, LUM_EXIT_BAD_INPUT);
+    lum_scene_free(&scene);
 }
 
 int main(void)

@@ -130,6 +130,7 @@ typedef struct {
     const float *varyings[3];
     const float *provoking; /* FLAT varyings come from here (the original triangle's last vertex) */
     bool front_facing;
+    bool clipped;           /* a piece of a triangle that clipping cut (set by draw.c) */
     int min_x, min_y, max_x, max_y; /* pixel bounding box, clamped to the viewport, inclusive */
 } lum_setup_triangle;
 
@@ -157,6 +158,11 @@ typedef struct {
 
 /* Screen-space barycentric weights of pixel (x, y) in t: lambda_k = E_k(p) / E_k(v_k). */
 void lum_raster_barycentrics(const lum_setup_triangle *t, int x, int y, float lambda[3]);
+
+/* Perspective-correct weights from screen-space ones:
+ *   mu_k = (lambda_k / w_k) / sum_j (lambda_j / w_j)   (GL 2.1 eq. 3.8). */
+void lum_raster_perspective_weights(const lum_setup_triangle *t, const float lambda[3],
+                                    float mu[3]);
 
 /* The varyings of one fragment with weights lambda, by each varying's qualifier. */
 void lum_raster_interpolate(const lum_setup_triangle *t, const lum_program *p,
