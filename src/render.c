@@ -82,28 +82,96 @@ typedef struct {
     int object_index;
 } frame;
 
-/* The triangles of `mesh` whose OBJ material is `material` (all of them when the mesh has
- * no per-triangle materials), as an index list the caller frees. */
-static uint32_t *indices_with_material(const lum_mesh *mesh, int material, int *count)
+/* The triangles of an OBJ split by material, each group with only the vertices it uses,
+ * so that drawing G groups shades each vertex about once instead of G times:
+ * triangles are bucketed by group with one counting pass, and each group's vertices are
+ * gathered through a remap table stamped with the group, in O(vertices + triangles). */
+typedef struct {
+    int group_count;     /* material groups: group g + 1 holds material g, group 0 "none" */
+    int *first;          /* group_count + 1 offsets into order */
+    int *order;          /* triangle numbers, grouped */
+    int *stamp;          /* per mesh vertex: the last group that gathered it */
+    uint32_t *remap;     /* per mesh vertex: its index in that group */
+    lum_vertex_in *vertices; /* the current group's vertices */
+    uint32_t *indices;       /* the current group's triangles, 3 indices each */
+} material_groups;
+
+static void material_groups_free(material_groups *g)
 {
-    uint32_t *out = malloc((size_t)(mesh->triangle_count > 0 ? mesh->triangle_count : 1) * 3 *
-                           sizeof *out);
-    if (!out)
-        return NULL;
-    int n = 0;
-    for (int t = 0; t < mesh->triangle_count; t++) {
-        if (mesh->triangle_material && mesh->triangle_material[t] != material)
-            continue;
-        memcpy(&out[3 * n], &mesh->indices[3 * t], 3 * sizeof *out);
-        n++;
-    }
-    *count = n;
-    return out;
+    free(g->first);
+    free(g->order);
+    free(g->stamp);
+    free(g->remap);
+    free(g->vertices);
+    free(g->indices);
 }
 
-static bool draw_with_material(const frame *f, const lum_scene_object *o, const lum_mesh *mesh,
-                               const lum_vertex_in *vertices, const lum_material *material,
-                               const uint32_t *indices, int triangle_count, lum_error *err)
+/* The group of triangle i: its OBJ material + 1, or 0 (OpenGL's default material) for
+ * "before any usemtl" and for anything out of range. */
+static int group_of(const material_groups *g, const lum_mesh *mesh, int i)
+{
+    int k = mesh->triangle_material[i] + 1;
+    return k >= 0 && k < g->group_count ? k : 0;
+}
+
+static bool material_groups_init(material_groups *g, const lum_mesh *mesh, int material_count)
+{
+    *g = (material_groups){.group_count = material_count + 1};
+    size_t v = (size_t)(mesh->vertex_count > 0 ? mesh->vertex_count : 1);
+    size_t t = (size_t)(mesh->triangle_count > 0 ? mesh->triangle_count : 1);
+    g->first = calloc((size_t)g->group_count + 1, sizeof *g->first);
+    g->order = malloc(t * sizeof *g->order);
+    g->stamp = malloc(v * sizeof *g->stamp);
+    g->remap = malloc(v * sizeof *g->remap);
+    g->vertices = malloc(v * sizeof *g->vertices);
+    g->indices = malloc(3 * t * sizeof *g->indices);
+    int *next = malloc((size_t)g->group_count * sizeof *next); /* fill cursor per group */
+    if (!g->first || !g->order || !g->stamp || !g->remap || !g->vertices || !g->indices ||
+        !next) {
+        free(next);
+        material_groups_free(g);
+        *g = (material_groups){0};
+        return false;
+    }
+    /* counting sort by group: first[k + 1] counts group k, then prefix sums */
+    for (int i = 0; i < mesh->triangle_count; i++)
+        g->first[group_of(g, mesh, i) + 1]++;
+    for (int k = 0; k < g->group_count; k++)
+        g->first[k + 1] += g->first[k];
+    for (int k = 0; k < g->group_count; k++)
+        next[k] = g->first[k];
+    for (int i = 0; i < mesh->triangle_count; i++)
+        g->order[next[group_of(g, mesh, i)]++] = i;
+    free(next);
+    for (int i = 0; i < mesh->vertex_count; i++)
+        g->stamp[i] = -1;
+    return true;
+}
+
+/* Gather group k's triangles and vertices into g->indices and g->vertices. */
+static void material_group_gather(material_groups *g, int k, const lum_mesh *mesh,
+                                  const lum_vertex_in *all, int *vertex_count,
+                                  int *triangle_count)
+{
+    int nv = 0, nt = 0;
+    for (int j = g->first[k]; j < g->first[k + 1]; j++, nt++)
+        for (int c = 0; c < 3; c++) {
+            uint32_t i = mesh->indices[3 * g->order[j] + c];
+            if (g->stamp[i] != k) {
+                g->stamp[i] = k;
+                g->remap[i] = (uint32_t)nv;
+                g->vertices[nv++] = all[i];
+            }
+            g->indices[3 * nt + c] = g->remap[i];
+        }
+    *vertex_count = nv;
+    *triangle_count = nt;
+}
+
+static bool draw_with_material(const frame *f, const lum_scene_object *o,
+                               const lum_vertex_in *vertices, int vertex_count,
+                               const lum_material *material, const uint32_t *indices,
+                               int triangle_count, lum_error *err)
 {
     const lum_scene *s = f->scene;
     lum_lighting_uniforms u = {0};
@@ -119,7 +187,7 @@ static bool draw_with_material(const frame *f, const lum_scene_object *o, const 
     u.output_light = f->request->output_light;
     lum_draw_call call = {
         .vertices = vertices,
-        .vertex_count = mesh->vertex_count,
+        .vertex_count = vertex_count,
         .indices = indices,
         .triangle_count = triangle_count,
         .program = lum_program_lit(s->options.shading, &u),
@@ -160,19 +228,21 @@ static bool draw_object(const frame *f, const lum_scene_object *o, lum_error *er
     lum_material fallback = o->material >= 0 ? f->scene->materials[o->material].material
                                              : lum_material_default();
     if (ok && (o->material >= 0 || !mesh->triangle_material)) {
-        ok = draw_with_material(f, o, mesh, vertices, &fallback, mesh->indices,
+        ok = draw_with_material(f, o, vertices, mesh->vertex_count, &fallback, mesh->indices,
                                 mesh->triangle_count, err);
-    } else {
-        for (int group = -1; ok && group < obj_material_count; group++) {
-            int count = 0;
-            uint32_t *indices = indices_with_material(mesh, group, &count);
-            const lum_material *m = group < 0 ? &fallback : &obj_materials[group].material;
-            if (!indices)
-                ok = lum_fail_oom(err, NULL);
-            else if (count > 0)
-                ok = draw_with_material(f, o, mesh, vertices, m, indices, count, err);
-            free(indices);
+    } else if (ok) {
+        material_groups groups;
+        if (!material_groups_init(&groups, mesh, obj_material_count))
+            ok = lum_fail_oom(err, NULL);
+        for (int k = 0; ok && k < groups.group_count; k++) {
+            int vertex_count, triangle_count;
+            material_group_gather(&groups, k, mesh, vertices, &vertex_count, &triangle_count);
+            const lum_material *m = k == 0 ? &fallback : &obj_materials[k - 1].material;
+            if (triangle_count > 0)
+                ok = draw_with_material(f, o, groups.vertices, vertex_count, m, groups.indices,
+                                        triangle_count, err);
         }
+        material_groups_free(&groups);
     }
     free(vertices);
     free(obj_materials);
