@@ -13,9 +13,14 @@ WERROR  ?= 0
 
 # -ffp-contract=off: no fused multiply-add contraction, so pixels are the same on every
 # compiler and CPU (golden values and thread-count invariance depend on it).
+# -fno-tree-slp-vectorize: GCC's straight-line vectorizer packs the three floats of a
+# lum_vec3 into 4-lane instructions whose fourth lane is whatever the stack held; the
+# result is discarded, but with the tests' floating-point traps on, a signalling NaN there
+# raised FE_INVALID at random (2 runs in 300 of test_render). Loop vectorization, which
+# the fragment batches rely on, stays on; the cost was measured at none (commit message).
 CFLAGS  ?= -O2
 override CFLAGS += -std=c11 -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
-           -ffp-contract=off -Iinclude -MMD -MP
+           -ffp-contract=off -fno-tree-slp-vectorize -Iinclude -MMD -MP
 LDLIBS  += -lm -lpthread
 
 ifeq ($(WERROR),1)
@@ -50,7 +55,9 @@ TEST_SUPPORT_OBJ := $(TEST_SUPPORT:tests/support/%.c=$(BUILD)/tests/support/%.o)
 SCENES   := $(wildcard scenes/*.scene)
 
 .PHONY: all run test gallery clean deps
-.SECONDARY: # keep object files make would otherwise delete as intermediates
+# Keep the test objects that make would delete as intermediates of the pattern chain (not
+# .SECONDARY with no targets: that also stops missing files from being rebuilt).
+.PRECIOUS: $(BUILD)/tests/%.o
 all: lumina
 
 deps: $(DEPS_STAMP)
@@ -61,15 +68,15 @@ lumina: $(BUILD)/lumina
 $(BUILD)/lumina: $(LIB_OBJ) $(BUILD)/src/cli.o
 	$(CC) $(LDFLAGS) -o $@ $^ $(PNG_LIBS) $(LDLIBS)
 
-$(BUILD)/src/%.o: src/%.c | $(DEPS_STAMP)
+$(BUILD)/src/%.o: src/%.c Makefile | $(DEPS_STAMP)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(PNG_CFLAGS) -c -o $@ $<
 
-$(BUILD)/tests/support/%.o: tests/support/%.c | $(DEPS_STAMP)
+$(BUILD)/tests/support/%.o: tests/support/%.c Makefile | $(DEPS_STAMP)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(CMOCKA_CFLAGS) -Itests -c -o $@ $<
 
-$(BUILD)/tests/%.o: tests/%.c | $(DEPS_STAMP)
+$(BUILD)/tests/%.o: tests/%.c Makefile | $(DEPS_STAMP)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(CMOCKA_CFLAGS) -Itests -c -o $@ $<
 

@@ -761,6 +761,10 @@ static bool parse_mtl_color(const reader *r, cursor *c, const token *kw, lum_vec
     const int n = parse_numbers(c, r, kw, x, 3, err);
     if (n < 0)
         return false;
+    for (int i = 0; i < n && i < 3; i++)
+        if (fabsf(x[i]) > LUM_COLOR_MAX)
+            return fail_at(err, r, kw->column, "'%s' colour component %g is beyond +-%g",
+                           kw->text, (double)x[i], (double)LUM_COLOR_MAX);
     if (n == 1)
         *out = lum_vec3_splat(x[0]);
     else if (n == 3)

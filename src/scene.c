@@ -341,9 +341,13 @@ static bool parse_color(parser *p, const statement *s, lum_vec4 *out)
                        s->n);
     }
     float c[4] = {0.0f, 0.0f, 0.0f, 1.0f};
-    for (int i = 0; i < s->n; i++)
+    for (int i = 0; i < s->n; i++) {
         if (!parse_finite(p, &s->v[i], &c[i]))
             return false;
+        if (fabsf(c[i]) > LUM_COLOR_MAX)
+            return fail_at(p, s->v[i].column, "colour component %s is beyond +-%g",
+                           show(&s->v[i]).s, (double)LUM_COLOR_MAX);
+    }
     if (s->n == 1)
         c[1] = c[2] = c[0];
     *out = lum_vec4_make(c[0], c[1], c[2], c[3]);

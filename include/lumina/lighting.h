@@ -25,6 +25,12 @@
 #define LUM_MAX_LIGHTS 64
 #define LUM_ATTENUATION_MIN_DENOMINATOR 1e-6f
 
+/* The largest colour magnitude a scene or MTL file may give. OpenGL requires at least 2^10
+ * (GL 2.1 section 2.1.1); 1e6 keeps every product of the equation finite in float
+ * (light 1e6 x material 1e6 x attenuation <= 1e6, over LUM_MAX_LIGHTS lights: < 1e20),
+ * where colours near FLT_MAX made inf, and inf x 0 a NaN. */
+#define LUM_COLOR_MAX 1e6f
+
 typedef enum {
     LUM_SPECULAR_PHONG, /* f = max(R.V, 0), R = reflect(-L, N): the lecture's formula */
     LUM_SPECULAR_BLINN  /* f = max(N.H, 0), H = normalize(L + V): OpenGL fixed function */
