@@ -35,7 +35,8 @@ static void count_setup_result(lum_setup_result r, lum_stats *stats)
 
 static void draw_piece(lum_framebuffer *fb, const lum_draw_call *call, const lum_clip_vertex *a,
                        const lum_clip_vertex *b, const lum_clip_vertex *c, const float *provoking,
-                       int triangle_id, bool clipped, lum_stats *stats)
+                       int triangle_id, bool clipped, unsigned outline_edges,
+                       lum_stats *stats)
 {
     double t0 = now(call->measure_time);
     lum_setup_triangle t;
@@ -48,6 +49,7 @@ static void draw_piece(lum_framebuffer *fb, const lum_draw_call *call, const lum
         return;
     }
     t.clipped = clipped;
+    t.outline_edges = outline_edges;
     lum_raster_triangle(fb, &t, &call->program, call->depth, triangle_id, call->hooks, stats);
     stats->seconds_raster += now(call->measure_time) - t1;
 }
@@ -87,14 +89,18 @@ bool lum_draw(lum_framebuffer *fb, const lum_draw_call *call, lum_stats *stats, 
         }
         const float *provoking = v[2]->varyings;
         if (!clipped) {
-            draw_piece(fb, call, v[0], v[1], v[2], provoking, i, false, stats);
+            draw_piece(fb, call, v[0], v[1], v[2], provoking, i, false, 7u, stats);
             continue;
         }
         stats->triangles_clipped++;
-        /* The clipped polygon is convex: a fan from its first vertex covers it exactly. */
+        /* The clipped polygon is convex: a fan from its first vertex covers it exactly.
+         * Piece k's edges: poly0-polyk is the outline only for k = 1, polyk-polyk+1
+         * always, polyk+1-poly0 only for the last piece. */
         for (int k = 1; k + 1 < n; k++) {
             stats->clip_triangles_out++;
-            draw_piece(fb, call, &poly[0], &poly[k], &poly[k + 1], provoking, i, true, stats);
+            unsigned outline = 2u | (k == 1 ? 1u : 0u) | (k + 2 == n ? 4u : 0u);
+            draw_piece(fb, call, &poly[0], &poly[k], &poly[k + 1], provoking, i, true, outline,
+                       stats);
         }
     }
     free(shaded);

@@ -80,6 +80,8 @@ static void on_triangle(void *ctx, const lum_setup_triangle *t, int triangle_id)
         o->edge_capacity = cap;
     }
     for (int k = 0; k < 3; k++) {
+        if (!(t->outline_edges >> k & 1))
+            continue; /* a diagonal clipping added inside the triangle */
         int a = k, b = (k + 1) % 3;
         double *e = &o->edges[6 * o->edge_count++];
         e[0] = t->wx[a]; e[1] = t->wy[a]; e[2] = t->z[a];

@@ -63,7 +63,10 @@ static bool write_png_atomically(const char *path, const packed_image *img, lum_
         free(tmp);
         return lum_fail(err, LUM_EXIT_FAILURE, path, 0, 0, "cannot write: %s", strerror(e));
     }
-    fchmod(fd, 0644); /* mkstemp creates 0600; an image is for everyone to read */
+    /* mkstemp creates 0600; give the image the mode a plain fopen would, 0666 less umask. */
+    mode_t mask = umask(0);
+    umask(mask);
+    fchmod(fd, 0666 & ~mask);
     FILE *f = fdopen(fd, "wb");
     bool ok = f && write_png_stream(f, img);
     int e = errno;

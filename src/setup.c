@@ -127,7 +127,7 @@ lum_setup_result lum_setup(lum_setup_triangle *t, const lum_clip_vertex *a,
         float x0 = (float)t->wx[0], y0 = (float)t->wy[0];
         float area = ((float)t->wx[1] - x0) * ((float)t->wy[2] - y0) -
                      ((float)t->wy[1] - y0) * ((float)t->wx[2] - x0);
-        if (!(area != 0.0f))
+        if (area == 0.0f)
             return LUM_SETUP_ZERO_AREA;
         area2 = area;
         setup_float_edges(t, area < 0 ? -1.0f : 1.0f);

@@ -486,6 +486,19 @@ static void test_perspective_correct_interpolation(void **state)
     target_free(&t);
 }
 
+/* Raster observer for the clipping test: counts the pieces and their outline edges. */
+typedef struct {
+    int pieces, outline_edges;
+} piece_count;
+
+static void count_pieces(void *ctx, const lum_setup_triangle *t, int triangle_id)
+{
+    (void)triangle_id;
+    piece_count *c = ctx;
+    c->pieces++;
+    c->outline_edges += __builtin_popcount(t->outline_edges);
+}
+
 /* Near-plane clipping of a triangle that crosses the camera plane. A perspective camera
  * (fovy 90, near 0.1, far 100) sees the triangle with eye-space vertices (-1,-1,-2),
  * (1,-1,-2) and (0,1,+1): the last is behind the eye. Without clipping its projection would
@@ -526,10 +539,20 @@ static void test_near_plane_clipping(void **state)
             .subpixel_bits = 8, .finite_far = true,
             .depth = {.depth_test = false, .depth_write = false},
         };
+        piece_count pc = {0};
+        lum_raster_hooks hooks = {.ctx = &pc, .triangle = count_pieces};
+        call.hooks = &hooks;
         lum_stats stats = {0};
         assert_true(lum_draw(&t->fb, &call, &stats, NULL));
-        if (pass == 0)
+        /* one vertex cut off: a quad, drawn as 2 pieces whose outline is the quad's 4 edges
+         * (the fan diagonal is not outline); the reference quad is 2 triangles of 3 each */
+        if (pass == 0) {
             assert_int_equal(stats.triangles_clipped, 1);
+            assert_int_equal(pc.pieces, 2);
+            assert_int_equal(pc.outline_edges, 4);
+        } else {
+            assert_int_equal(pc.outline_edges, 6);
+        }
     }
     int differ = 0, drawn = 0;
     for (int i = 0; i < w * h; i++) {

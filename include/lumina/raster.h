@@ -131,6 +131,10 @@ typedef struct {
     const float *provoking; /* FLAT varyings come from here (the original triangle's last vertex) */
     bool front_facing;
     bool clipped;           /* a piece of a triangle that clipping cut (set by draw.c) */
+    /* Bit j set: the edge from vertex j to vertex j+1 is on the outline of the clipped
+     * polygon, not a diagonal of the fan draw.c splits it into (set by draw.c; all three
+     * for an unclipped triangle). The wireframe AOV draws only these. */
+    unsigned outline_edges;
     int min_x, min_y, max_x, max_y; /* pixel bounding box, clamped to the viewport, inclusive */
 } lum_setup_triangle;
 
