@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 
 #include "lumina/image.h"
 #include "lumina/inspect.h"
@@ -38,6 +39,12 @@ static const char RENDER_USAGE[] =
     "  --size WxH                image size in pixels (1..16384 each)\n"
     "  --raster fixed|float      exact fixed-point edge functions, or float for comparison\n"
     "  --subpixel-bits N         fixed-point sub-pixel precision, 1..8 (default 8)\n"
+    "  --lights N                keep only the scene's first N lights (0..64)\n"
+    "  --threads N               render with N threads, 1..64 (default: the number of cores);\n"
+    "                            the image is the same byte for byte for every N\n"
+    "  --frames K                time the frame: render it once to warm up, then K times\n"
+    "                            (1..10000), and print the median and fastest frame in ms\n"
+    "                            (loading the scene and writing the PNG are not timed)\n"
     "\n"
     "Seeing inside:\n"
     "  --aov NAME                also write one part of the computation beside the image,\n"
@@ -59,6 +66,9 @@ typedef struct {
     int shading, normals, specular, raster; /* -1: as the scene says */
     int width, height;                      /* 0: as the scene says */
     int subpixel_bits;                      /* 0: as the scene says */
+    int lights;                             /* -1: all the scene's lights */
+    int threads;                            /* 0: the number of cores */
+    int frames;                             /* 0: render once, untimed */
     bool aov[LUM_AOV_COUNT];
     int aov_light;
     bool stats;
@@ -114,8 +124,9 @@ static bool parse_pair(const char *s, char sep, int lo, int hi, int *a, int *b)
 /* Options that take a value, in the order of parse_render_args' switch; then the flags. */
 static const char *const OPTIONS[] = {"--output", "--shading", "--normals", "--specular",
                                       "--size",   "--raster",  "--subpixel-bits", "--aov",
-                                      "--aov-light", "--probe", "--stats", "--help"};
-enum { FIRST_FLAG = 10 };
+                                      "--aov-light", "--probe", "--lights", "--threads",
+                                      "--frames", "--stats", "--help"};
+enum { FIRST_FLAG = 13 };
 static const char *const SHADINGS[] = {"flat", "gouraud", "phong"};
 static const char *const NORMALS[] = {"face", "vertex"};
 static const char *const SPECULARS[] = {"phong", "blinn"};
@@ -125,7 +136,7 @@ static const char *const RASTERS[] = {"fixed", "float"};
 /* Returns -1 to go on, or the exit status. */
 static int parse_render_args(int argc, char **argv, render_args *a)
 {
-    *a = (render_args){.shading = -1, .normals = -1, .specular = -1, .raster = -1};
+    *a = (render_args){.shading = -1, .normals = -1, .specular = -1, .raster = -1, .lights = -1};
     for (int i = 0; i < argc; i++) {
         const char *arg = argv[i];
         if (strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0) {
@@ -192,6 +203,18 @@ static int parse_render_args(int argc, char **argv, render_args *a)
                                    value, "");
             a->probe = true;
             break;
+        case 10:
+            if (!parse_int(value, 0, LUM_MAX_LIGHTS, &a->lights))
+                return usage_error("--lights: '%s' is not a whole number in 0..64%s", value, "");
+            break;
+        case 11:
+            if (!parse_int(value, 1, LUM_MAX_THREADS, &a->threads))
+                return usage_error("--threads: '%s' is not a whole number in 1..64%s", value, "");
+            break;
+        case 12:
+            if (!parse_int(value, 1, 10000, &a->frames))
+                return usage_error("--frames: '%s' is not a whole number in 1..10000%s", value, "");
+            break;
         }
         if ((known == 1 && a->shading < 0) || (known == 2 && a->normals < 0) ||
             (known == 3 && a->specular < 0) || (known == 5 && a->raster < 0))
@@ -213,6 +236,10 @@ static void apply_overrides(const render_args *a, lum_scene *s)
         s->width = a->width;
         s->height = a->height;
     }
+    if (a->lights >= 0 && a->lights < s->light_count)
+        s->light_count = a->lights; /* the array stays allocated; lum_scene_free frees it */
+    if (a->threads > 0)
+        s->options.threads = a->threads;
 }
 
 /* out/<scene file name without its extension>.png */
@@ -261,6 +288,53 @@ static void print_stats(const lum_stats *s, const lum_scene *scene)
            s->blocks_rejected, s->blocks_accepted_whole);
     printf("  fragment              %ld covered, %ld passed the depth test, %ld shaded\n",
            s->fragments_covered, s->fragments_passed_depth, s->fragments_passed_depth);
+}
+
+static double seconds_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int compare_doubles(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* --frames K: build the meshes once (not timed), draw one warm-up frame, then K timed
+ * frames, each timed on the monotonic clock from the clear to the last fragment; print
+ *   frames K median_ms M min_ms N
+ * on stdout (the line scripts/bench-peers.sh reads, and the Mesa peer prints too). The
+ * stats are those of the last frame. */
+static bool render_timed(const lum_scene *scene, int frames, const lum_render_request *request,
+                         lum_framebuffer *fb, lum_stats *stats, lum_error *err)
+{
+    lum_render_plan plan;
+    double *ms = malloc((size_t)frames * sizeof *ms);
+    if (!ms)
+        return lum_fail_oom(err, NULL);
+    if (!lum_render_prepare(scene, &plan, err)) {
+        free(ms);
+        return false;
+    }
+    bool ok = true;
+    for (int i = -1; ok && i < frames; i++) {
+        *stats = (lum_stats){0};
+        double t0 = seconds_now();
+        ok = lum_render_frame(&plan, request, fb, stats, err);
+        if (i >= 0)
+            ms[i] = 1e3 * (seconds_now() - t0);
+    }
+    if (ok) {
+        qsort(ms, (size_t)frames, sizeof *ms, compare_doubles);
+        double median = frames % 2 ? ms[frames / 2] : 0.5 * (ms[frames / 2 - 1] + ms[frames / 2]);
+        printf("frames %d median_ms %.3f min_ms %.3f\n", frames, median, ms[0]);
+    }
+    lum_render_plan_free(&plan);
+    free(ms);
+    return ok;
 }
 
 static int report(const lum_error *err)
@@ -315,7 +389,9 @@ static int command_render(int argc, char **argv)
     lum_framebuffer fb = {0};
     lum_stats stats = {0};
     lum_render_request request = {.output = LUM_OUTPUT_COLOR, .measure_time = a.stats};
-    if (ok)
+    if (ok && a.frames > 0)
+        ok = render_timed(&scene, a.frames, &request, &fb, &stats, &err);
+    else if (ok)
         ok = lum_render_scene_with(&scene, &request, &fb, &stats, &err);
     int channels = scene.background.w < 1.0f ? 4 : 3;
     if (ok)

@@ -72,16 +72,6 @@ static lum_vertex_in *vertex_inputs(const lum_mesh *mesh)
     return v;
 }
 
-typedef struct {
-    const lum_scene *scene;
-    const lum_render_request *request;
-    lum_framebuffer *fb;
-    lum_stats *stats;
-    lum_mat4 view, projection;
-    const lum_light *lights;
-    int object_index;
-} frame;
-
 /* The triangles of an OBJ split by material, each group with only the vertices it uses,
  * so that drawing G groups shades each vertex about once instead of G times:
  * triangles are bucketed by group with one counting pass, and each group's vertices are
@@ -168,87 +158,202 @@ static void material_group_gather(material_groups *g, int k, const lum_mesh *mes
     *triangle_count = nt;
 }
 
-static bool draw_with_material(const frame *f, const lum_scene_object *o,
-                               const lum_vertex_in *vertices, int vertex_count,
-                               const lum_material *material, const uint32_t *indices,
-                               int triangle_count, lum_error *err)
+/* One draw of a prepared scene: an object's triangles that share one material, with only
+ * the vertices they use, in model space. */
+struct lum_render_batch {
+    int object_index;
+    lum_material material;
+    lum_vertex_in *vertices;
+    int vertex_count;
+    uint32_t *indices;
+    int triangle_count;
+};
+
+static void batch_free(lum_render_batch *b)
 {
-    const lum_scene *s = f->scene;
+    free(b->vertices);
+    free(b->indices);
+}
+
+/* Append a batch that takes ownership of vertices and indices (freed on failure too). */
+static bool plan_add_batch(lum_render_plan *plan, int object_index, const lum_material *m,
+                           lum_vertex_in *vertices, int vertex_count, uint32_t *indices,
+                           int triangle_count, lum_error *err)
+{
+    lum_render_batch *grown = realloc(plan->batches, (size_t)(plan->batch_count + 1) * sizeof *grown);
+    if (!grown) {
+        free(vertices);
+        free(indices);
+        return lum_fail_oom(err, NULL);
+    }
+    plan->batches = grown;
+    plan->batches[plan->batch_count++] =
+        (lum_render_batch){object_index, *m, vertices, vertex_count, indices, triangle_count};
+    return true;
+}
+
+static void *copy_of(const void *src, size_t bytes)
+{
+    void *dst = malloc(bytes > 0 ? bytes : 1);
+    if (dst && bytes > 0)
+        memcpy(dst, src, bytes);
+    return dst;
+}
+
+/* The batches of one object: one for the whole mesh when the object has its own material or
+ * the mesh none, else one per OBJ material group (those before any usemtl, group 0, take
+ * OpenGL's default material). */
+static bool plan_object(lum_render_plan *plan, int object_index, const lum_mesh *mesh,
+                        const lum_named_material *obj_materials, int obj_material_count,
+                        lum_error *err)
+{
+    const lum_scene_object *o = &plan->scene->objects[object_index];
+    lum_material fallback = o->material >= 0 ? plan->scene->materials[o->material].material
+                                             : lum_material_default();
+    lum_vertex_in *vertices = vertex_inputs(mesh);
+    if (!vertices)
+        return lum_fail_oom(err, NULL);
+    if (o->material >= 0 || !mesh->triangle_material) {
+        uint32_t *indices = copy_of(mesh->indices, 3 * (size_t)mesh->triangle_count * sizeof *indices);
+        if (!indices) {
+            free(vertices);
+            return lum_fail_oom(err, NULL);
+        }
+        return plan_add_batch(plan, object_index, &fallback, vertices, mesh->vertex_count,
+                              indices, mesh->triangle_count, err);
+    }
+    material_groups groups;
+    bool ok = material_groups_init(&groups, mesh, obj_material_count) || lum_fail_oom(err, NULL);
+    for (int k = 0; ok && k < groups.group_count; k++) {
+        int vertex_count, triangle_count;
+        material_group_gather(&groups, k, mesh, vertices, &vertex_count, &triangle_count);
+        if (triangle_count == 0)
+            continue;
+        const lum_material *m = k == 0 ? &fallback : &obj_materials[k - 1].material;
+        lum_vertex_in *v = copy_of(groups.vertices, (size_t)vertex_count * sizeof *v);
+        uint32_t *idx = copy_of(groups.indices, 3 * (size_t)triangle_count * sizeof *idx);
+        if (!v || !idx) {
+            free(v);
+            free(idx);
+            ok = lum_fail_oom(err, NULL);
+        } else {
+            ok = plan_add_batch(plan, object_index, m, v, vertex_count, idx, triangle_count, err);
+        }
+    }
+    if (groups.first)
+        material_groups_free(&groups);
+    free(vertices);
+    return ok;
+}
+
+static bool prepare_object(lum_render_plan *plan, int object_index, lum_error *err)
+{
+    const lum_scene_object *o = &plan->scene->objects[object_index];
+    lum_mesh built = {0}, faceted = {0};
+    lum_named_material *obj_materials = NULL;
+    int obj_material_count = 0;
+    bool ok = build_object_mesh(o, &built, &obj_materials, &obj_material_count, err);
+    const lum_mesh *mesh = &built;
+    if (ok && plan->scene->options.normals == LUM_NORMALS_FACE) {
+        ok = lum_mesh_with_face_normals(&built, &faceted, err);
+        mesh = &faceted;
+    }
+    if (!ok && err && !err->file[0]) { /* a mesh's error: point at the object's statement */
+        snprintf(err->file, sizeof err->file, "%s", plan->scene->source);
+        err->line = o->line;
+    }
+    if (ok)
+        ok = plan_object(plan, object_index, mesh, obj_materials, obj_material_count, err);
+    free(obj_materials);
+    lum_mesh_free(&faceted);
+    lum_mesh_free(&built);
+    return ok;
+}
+
+bool lum_render_prepare(const lum_scene *scene, lum_render_plan *plan, lum_error *err)
+{
+    *plan = (lum_render_plan){.scene = scene};
+    plan->view = lum_scene_view_matrix(scene);
+    plan->projection = lum_scene_projection_matrix(scene);
+    plan->lights = malloc((size_t)(scene->light_count > 0 ? scene->light_count : 1) *
+                          sizeof *plan->lights);
+    if (!plan->lights)
+        return lum_fail_oom(err, NULL);
+    for (int i = 0; i < scene->light_count; i++)
+        plan->lights[i] = light_in_eye_space(&scene->lights[i], &plan->view);
+    for (int i = 0; i < scene->object_count; i++)
+        if (!prepare_object(plan, i, err)) {
+            lum_render_plan_free(plan);
+            return false;
+        }
+    return true;
+}
+
+void lum_render_plan_free(lum_render_plan *plan)
+{
+    for (int i = 0; i < plan->batch_count; i++)
+        batch_free(&plan->batches[i]);
+    free(plan->batches);
+    free(plan->lights);
+    *plan = (lum_render_plan){0};
+}
+
+static bool draw_batch(const lum_render_plan *plan, const lum_render_batch *b,
+                       const lum_render_request *request, lum_framebuffer *fb, lum_stats *stats,
+                       lum_error *err)
+{
+    const lum_scene *s = plan->scene;
+    const lum_scene_object *o = &s->objects[b->object_index];
     lum_lighting_uniforms u = {0};
-    u.transform.modelview = lum_mat4_mul(&f->view, &o->model);
-    u.transform.mvp = lum_mat4_mul(&f->projection, &u.transform.modelview);
+    u.transform.modelview = lum_mat4_mul(&plan->view, &o->model);
+    u.transform.mvp = lum_mat4_mul(&plan->projection, &u.transform.modelview);
     lum_mat4_normal_matrix(&u.transform.modelview, &u.transform.normal_matrix);
     u.light_model = s->light_model;
-    u.lights = f->lights;
+    u.lights = plan->lights;
     u.light_count = s->light_count;
-    u.material = *material;
+    u.material = b->material;
     u.color_material = o->color_material;
-    u.output = f->request->output;
-    u.output_light = f->request->output_light;
+    u.output = request->output;
+    u.output_light = request->output_light;
     lum_draw_call call = {
-        .vertices = vertices,
-        .vertex_count = vertex_count,
-        .indices = indices,
-        .triangle_count = triangle_count,
+        .vertices = b->vertices,
+        .vertex_count = b->vertex_count,
+        .indices = b->indices,
+        .triangle_count = b->triangle_count,
         .program = lum_program_lit(s->options.shading, &u),
         .raster = s->options.raster,
         .subpixel_bits = s->options.subpixel_bits,
         .cull = s->options.cull,
         .finite_far = isfinite(s->camera.far),
         .depth = {.depth_test = true, .depth_write = true},
-        .hooks = f->request->hooks,
-        .measure_time = f->request->measure_time,
+        .hooks = request->hooks,
+        .measure_time = request->measure_time,
     };
-    if (f->request->before_draw)
-        f->request->before_draw(f->request->ctx, f->object_index, &call);
-    return lum_draw(f->fb, &call, f->stats, err);
+    if (request->before_draw)
+        request->before_draw(request->ctx, b->object_index, &call);
+    return lum_draw(fb, &call, stats, err);
 }
 
-static bool draw_object(const frame *f, const lum_scene_object *o, lum_error *err)
+bool lum_render_frame(const lum_render_plan *plan, const lum_render_request *request,
+                      lum_framebuffer *fb, lum_stats *stats, lum_error *err)
 {
-    lum_mesh built = {0}, faceted = {0};
-    lum_named_material *obj_materials = NULL;
-    int obj_material_count = 0;
-    lum_vertex_in *vertices = NULL;
-    bool ok = build_object_mesh(o, &built, &obj_materials, &obj_material_count, err);
-    const lum_mesh *mesh = &built;
-    if (ok && f->scene->options.normals == LUM_NORMALS_FACE) {
-        ok = lum_mesh_with_face_normals(&built, &faceted, err);
-        mesh = &faceted;
+    static const lum_render_request plain = {.output = LUM_OUTPUT_COLOR};
+    if (!request)
+        request = &plain;
+    lum_stats local = {0};
+    if (!stats)
+        stats = &local;
+    const lum_scene *scene = plan->scene;
+    if (fb->width != scene->width || fb->height != scene->height || !fb->rgba) {
+        lum_framebuffer_free(fb);
+        if (!lum_framebuffer_init(fb, scene->width, scene->height, err))
+            return false;
     }
-    if (!ok && err && !err->file[0]) { /* a mesh's error: point at the object's statement */
-        snprintf(err->file, sizeof err->file, "%s", f->scene->source);
-        err->line = o->line;
-    }
-    if (ok && !(vertices = vertex_inputs(mesh)))
-        ok = lum_fail_oom(err, NULL);
-
-    /* The object's own `material` wins; else each OBJ material draws its own triangles, and
-     * those before any usemtl (group -1) take OpenGL's default material. */
-    lum_material fallback = o->material >= 0 ? f->scene->materials[o->material].material
-                                             : lum_material_default();
-    if (ok && (o->material >= 0 || !mesh->triangle_material)) {
-        ok = draw_with_material(f, o, vertices, mesh->vertex_count, &fallback, mesh->indices,
-                                mesh->triangle_count, err);
-    } else if (ok) {
-        material_groups groups;
-        if (!material_groups_init(&groups, mesh, obj_material_count))
-            ok = lum_fail_oom(err, NULL);
-        for (int k = 0; ok && k < groups.group_count; k++) {
-            int vertex_count, triangle_count;
-            material_group_gather(&groups, k, mesh, vertices, &vertex_count, &triangle_count);
-            const lum_material *m = k == 0 ? &fallback : &obj_materials[k - 1].material;
-            if (triangle_count > 0)
-                ok = draw_with_material(f, o, groups.vertices, vertex_count, m, groups.indices,
-                                        triangle_count, err);
-        }
-        material_groups_free(&groups);
-    }
-    free(vertices);
-    free(obj_materials);
-    lum_mesh_free(&faceted);
-    lum_mesh_free(&built);
-    return ok;
+    lum_framebuffer_clear(fb, scene->background);
+    for (int i = 0; i < plan->batch_count; i++)
+        if (!draw_batch(plan, &plan->batches[i], request, fb, stats, err))
+            return false;
+    return true;
 }
 
 bool lum_render_scene(const lum_scene *scene, lum_framebuffer *fb, lum_stats *stats,
@@ -260,30 +365,13 @@ bool lum_render_scene(const lum_scene *scene, lum_framebuffer *fb, lum_stats *st
 bool lum_render_scene_with(const lum_scene *scene, const lum_render_request *request,
                            lum_framebuffer *fb, lum_stats *stats, lum_error *err)
 {
-    static const lum_render_request plain = {.output = LUM_OUTPUT_COLOR};
-    if (!request)
-        request = &plain;
-    lum_stats local = {0};
-    if (!stats)
-        stats = &local;
+    *fb = (lum_framebuffer){0};
     if (!lum_framebuffer_init(fb, scene->width, scene->height, err))
         return false;
-    lum_framebuffer_clear(fb, scene->background);
-
-    lum_light *lights = malloc((size_t)(scene->light_count > 0 ? scene->light_count : 1) *
-                               sizeof *lights);
-    if (!lights)
-        return lum_fail_oom(err, NULL);
-    frame f = {scene, request, fb, stats, lum_scene_view_matrix(scene),
-               lum_scene_projection_matrix(scene), lights, 0};
-    for (int i = 0; i < scene->light_count; i++)
-        lights[i] = light_in_eye_space(&scene->lights[i], &f.view);
-
-    bool ok = true;
-    for (int i = 0; ok && i < scene->object_count; i++) {
-        f.object_index = i;
-        ok = draw_object(&f, &scene->objects[i], err);
-    }
-    free(lights);
+    lum_render_plan plan;
+    if (!lum_render_prepare(scene, &plan, err))
+        return false;
+    bool ok = lum_render_frame(&plan, request, fb, stats, err);
+    lum_render_plan_free(&plan);
     return ok;
 }

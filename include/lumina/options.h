@@ -28,12 +28,16 @@ typedef enum {
 #define LUM_SUBPIXEL_BITS_MIN 1
 #define LUM_SUBPIXEL_BITS_MAX 8
 
+/* Threads a render may use (--threads); the image does not depend on the number. */
+#define LUM_MAX_THREADS 64
+
 typedef struct {
     lum_shading shading;       /* default phong */
     lum_normals normals;       /* default vertex */
     lum_raster_mode raster;    /* default fixed */
     int subpixel_bits;         /* default LUM_SUBPIXEL_BITS_DEFAULT */
     lum_cull cull;             /* default none */
+    int threads;               /* 1..LUM_MAX_THREADS, or 0 (default): the number of cores */
 } lum_render_options;
 
 lum_render_options lum_render_options_default(void);

@@ -32,4 +32,26 @@ typedef struct {
 bool lum_render_scene_with(const lum_scene *scene, const lum_render_request *request,
                            lum_framebuffer *fb, lum_stats *stats, lum_error *err);
 
+/* A scene made ready to draw, so that a frame can be drawn many times (the benchmark's
+ * --frames) without building its meshes again: the eye-space lights, the camera matrices,
+ * and per object and material a batch of model-space vertices and triangles. */
+typedef struct lum_render_batch lum_render_batch;
+typedef struct {
+    const lum_scene *scene; /* borrowed: must outlive the plan */
+    lum_mat4 view, projection;
+    lum_light *lights;      /* scene->light_count, in eye space */
+    lum_render_batch *batches;
+    int batch_count;
+} lum_render_plan;
+
+/* Build every object's mesh (face or vertex normals as the options say). On failure err
+ * names the object's statement and *plan is left empty. */
+bool lum_render_prepare(const lum_scene *scene, lum_render_plan *plan, lum_error *err);
+void lum_render_plan_free(lum_render_plan *plan);
+
+/* Clear fb (initialized or resized to the scene's size first if it is not) and draw every
+ * batch. request and stats may be NULL. */
+bool lum_render_frame(const lum_render_plan *plan, const lum_render_request *request,
+                      lum_framebuffer *fb, lum_stats *stats, lum_error *err);
+
 #endif
