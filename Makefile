@@ -18,9 +18,15 @@ WERROR  ?= 0
 # result is discarded, but with the tests' floating-point traps on, a signalling NaN there
 # raised FE_INVALID at random (2 runs in 300 of test_render). Loop vectorization, which
 # the fragment batches rely on, stays on; the cost was measured at none (commit message).
+# -fvect-cost-model=dynamic: GCC's -O2 default ("very cheap") vectorizes only loops whose
+# trip count is known; the batch loops run over count fragments. Vectorizing a loop does
+# not reorder any float operation (no -ffast-math), so the pixels stay the same.
+# -fno-math-errno: sqrtf becomes one instruction (no errno branch), which the batch loops
+# need to vectorize; lumina never reads errno after a maths function.
 CFLAGS  ?= -O2
 override CFLAGS += -std=c11 -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
-           -ffp-contract=off -fno-tree-slp-vectorize -Iinclude -MMD -MP
+           -ffp-contract=off -fno-tree-slp-vectorize -fvect-cost-model=dynamic -fno-math-errno \
+           -Iinclude -MMD -MP
 LDLIBS  += -lm -lpthread
 
 ifeq ($(WERROR),1)

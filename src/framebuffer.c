@@ -32,13 +32,6 @@ void lum_framebuffer_free(lum_framebuffer *fb)
     memset(fb, 0, sizeof *fb);
 }
 
-uint8_t lum_quantize_channel(float c)
-{
-    /* Written so that NaN fails both comparisons and becomes 0. */
-    float clamped = c > 0.0f ? (c < 1.0f ? c : 1.0f) : 0.0f;
-    return (uint8_t)(clamped * 255.0f + 0.5f);
-}
-
 void lum_framebuffer_store(lum_framebuffer *fb, int x, int y, lum_vec4 color)
 {
     uint8_t *px = &fb->rgba[((size_t)y * fb->width + x) * 4];

@@ -16,16 +16,6 @@ static bool vec3_is_zero(lum_vec3 v)
     return v.x == 0.0f && v.y == 0.0f && v.z == 0.0f;
 }
 
-/* x^s for a cosine x of two unit vectors, with GL's 0^0 = 1 (GL 2.1 section 2.1.1).
- * x is clamped to [0, 1]: the max(., 0) of the equation, and a cosine that rounding pushed
- * one ulp above 1 would otherwise overflow for a huge exponent (1.0000001^1e30 = inf).
- * powf(0, 0) = 1 and powf(0, s > 0) = 0 (C11 F.10.4.4); x < 1 with a huge s underflows to 0. */
-static float cosine_power(float x, float s)
-{
-    float c = fminf(fmaxf(x, 0.0f), 1.0f);
-    return powf(c, s);
-}
-
 lum_material lum_material_default(void)
 {
     return (lum_material){
@@ -139,7 +129,7 @@ lum_vec3 lum_view_vector(const lum_light_model *lm, lum_vec3 p_eye)
 float lum_specular_phong(lum_vec3 n, lum_vec3 l, lum_vec3 v, float shininess)
 {
     lum_vec3 r = lum_vec3_sub(lum_vec3_scale(n, 2.0f * lum_vec3_dot(n, l)), l);
-    return cosine_power(lum_vec3_dot(r, v), shininess);
+    return lum_cosine_power(lum_vec3_dot(r, v), shininess);
 }
 
 /* f = (n (.) h)^s_rm, h = unit(VP_pli + VP_e)  (GL 2.1 eq. 2.3; the zero vector when
@@ -147,7 +137,7 @@ float lum_specular_phong(lum_vec3 n, lum_vec3 l, lum_vec3 v, float shininess)
 float lum_specular_blinn(lum_vec3 n, lum_vec3 l, lum_vec3 v, float shininess)
 {
     lum_vec3 h = lum_vec3_normalize(lum_vec3_add(l, v));
-    return cosine_power(lum_vec3_dot(n, h), shininess);
+    return lum_cosine_power(lum_vec3_dot(n, h), shininess);
 }
 
 /* f_i = 1 if n (.) VP_pli != 0, else 0 (GL 2.1 section 2.14.1): with the facing test on,
@@ -196,7 +186,7 @@ float lum_light_spot(const lum_light *l, lum_vec3 l_vec)
     float dot = -lum_vec3_dot(l_vec, l->spot_direction);
     if (!(dot >= l->spot_cos_cutoff))
         return 0.0f;
-    return cosine_power(dot, l->spot_exponent);
+    return lum_cosine_power(dot, l->spot_exponent);
 }
 
 lum_light_terms lum_light_evaluate_terms(const lum_light_model *lm, const lum_light *lights,

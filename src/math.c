@@ -5,10 +5,12 @@ static const float DEG_TO_RAD = 3.14159265358979323846f / 180.0f;
 
 float lum_vec3_length(lum_vec3 v)
 {
+    float s = lum_vec3_max_abs(v);
+    if (lum_vec3_plain_length_is_safe(s))
+        return sqrtf(lum_vec3_dot(v, v));
     /* |v| = s * |v / s| with s the largest magnitude: v / s has components in [-1, 1],
      * so squaring neither underflows (v ~ 1e-40) nor overflows (v ~ 1e30). Dividing, not
      * multiplying by 1 / s, which overflows for a denormal s. */
-    float s = fmaxf(fabsf(v.x), fmaxf(fabsf(v.y), fabsf(v.z)));
     if (!(s > 0.0f) || !isfinite(s))
         return s > 0.0f ? s : 0.0f;
     lum_vec3 u = {v.x / s, v.y / s, v.z / s};
@@ -17,7 +19,9 @@ float lum_vec3_length(lum_vec3 v)
 
 lum_vec3 lum_vec3_normalize(lum_vec3 v)
 {
-    float s = fmaxf(fabsf(v.x), fmaxf(fabsf(v.y), fabsf(v.z)));
+    float s = lum_vec3_max_abs(v);
+    if (lum_vec3_plain_length_is_safe(s) && lum_vec3_is_finite(v))
+        return lum_vec3_scale(v, 1.0f / sqrtf(lum_vec3_dot(v, v)));
     if (!(s > 0.0f) || !isfinite(s) || !lum_vec3_is_finite(v))
         return (lum_vec3){0.0f, 0.0f, 0.0f};
     /* Divide by s (not multiply by 1/s, which overflows for denormal s). */

@@ -119,31 +119,49 @@ void lum_raster_perspective_weights(const lum_setup_triangle *t, const float lam
     mu[2] = w2 * inv_q;
 }
 
+/* The screen-space weights of a batch, structure of arrays: lambda[k][i] is vertex k's
+ * weight at fragment i, so the loops below run over contiguous floats and vectorize. */
+typedef struct {
+    float lambda[3][LUM_FRAGMENT_BATCH];
+} batch_weights;
+
 /* Fill the batch's varyings from the weights of its fragments:
- *   smooth:        v = sum mu_k v_k        (perspective-correct)
+ *   smooth:        v = sum mu_k v_k, mu_k = (lambda_k / w_k) / sum_j (lambda_j / w_j)
+ *                  (perspective-correct, GL 2.1 eq. 3.8; the same arithmetic as
+ *                  lum_raster_perspective_weights, so the probe sees the same bits)
  *   noperspective: v = sum lambda_k v_k
  *   flat:          v = the provoking vertex's value */
 static void interpolate_varyings(const lum_setup_triangle *t, const lum_program *p,
-                                 lum_fragment_batch *b, float lambda[][3])
+                                 lum_fragment_batch *b, const batch_weights *bw)
 {
-    float persp[LUM_FRAGMENT_BATCH][3];
-    for (int i = 0; i < b->count; i++)
-        lum_raster_perspective_weights(t, lambda[i], persp[i]);
+    const int n = b->count;
+    const float *l0 = bw->lambda[0], *l1 = bw->lambda[1], *l2 = bw->lambda[2];
+    float mu0[LUM_FRAGMENT_BATCH], mu1[LUM_FRAGMENT_BATCH], mu2[LUM_FRAGMENT_BATCH];
+    const float q0 = t->inv_w[0], q1 = t->inv_w[1], q2 = t->inv_w[2];
+    for (int i = 0; i < n; i++) {
+        float w0 = l0[i] * q0, w1 = l1[i] * q1, w2 = l2[i] * q2;
+        float inv_q = 1.0f / (w0 + w1 + w2);
+        mu0[i] = w0 * inv_q;
+        mu1[i] = w1 * inv_q;
+        mu2[i] = w2 * inv_q;
+    }
     for (int k = 0; k < p->varying_count; k++) {
-        float v0 = t->varyings[0][k], v1 = t->varyings[1][k], v2 = t->varyings[2][k];
+        const float v0 = t->varyings[0][k], v1 = t->varyings[1][k], v2 = t->varyings[2][k];
         float *out = b->varying[k];
         switch (p->interp[k]) {
-        case LUM_INTERP_FLAT:
-            for (int i = 0; i < b->count; i++)
-                out[i] = t->provoking[k];
+        case LUM_INTERP_FLAT: {
+            const float f = t->provoking[k];
+            for (int i = 0; i < n; i++)
+                out[i] = f;
             break;
+        }
         case LUM_INTERP_NOPERSPECTIVE:
-            for (int i = 0; i < b->count; i++)
-                out[i] = lambda[i][0] * v0 + lambda[i][1] * v1 + lambda[i][2] * v2;
+            for (int i = 0; i < n; i++)
+                out[i] = l0[i] * v0 + l1[i] * v1 + l2[i] * v2;
             break;
         default:
-            for (int i = 0; i < b->count; i++)
-                out[i] = persp[i][0] * v0 + persp[i][1] * v1 + persp[i][2] * v2;
+            for (int i = 0; i < n; i++)
+                out[i] = mu0[i] * v0 + mu1[i] * v1 + mu2[i] * v2;
             break;
         }
     }
@@ -153,11 +171,61 @@ void lum_raster_interpolate(const lum_setup_triangle *t, const lum_program *p,
                             const float lambda[3], float out[LUM_MAX_VARYINGS])
 {
     lum_fragment_batch one;
-    float l[1][3] = {{lambda[0], lambda[1], lambda[2]}};
+    batch_weights bw;
+    for (int k = 0; k < 3; k++)
+        bw.lambda[k][0] = lambda[k];
     one.count = 1;
-    interpolate_varyings(t, p, &one, l);
+    interpolate_varyings(t, p, &one, &bw);
     for (int k = 0; k < p->varying_count; k++)
         out[k] = one.varying[k][0];
+}
+
+/* The edge functions of one block, for the weights lambda_k = E_k / E_k(v_k) of its pixels
+ * as lum_raster_barycentrics computes them, bit for bit. Fixed path: E_k at pixel (i, j) of
+ * the block is E_k(0, 0) + i a_k 2^S + j b_k 2^S, whole numbers below 2^53 in magnitude
+ * (raster.h's range), so the sum is exact in double and equals the direct int64
+ * evaluation, without three int64 multiplies per pixel. */
+typedef struct {
+    double e00[3], step_x[3], step_y[3];
+} block_edges;
+
+static void block_edges_init(const lum_setup_triangle *t, int bx, int by, block_edges *be)
+{
+    const int64_t one = (int64_t)1 << t->subpixel_bits, half = one / 2;
+    const int64_t X = bx * one + half, Y = by * one + half;
+    for (int k = 0; k < 3; k++) {
+        const lum_edge *e = &t->edge[k];
+        be->e00[k] = (double)(e->a * X + e->b * Y + e->c);
+        be->step_x[k] = (double)(e->a * one);
+        be->step_y[k] = (double)(e->b * one);
+    }
+}
+
+static void pixel_weights(const lum_setup_triangle *t, const block_edges *be, int bx, int by,
+                          int bit, float l[3])
+{
+    if (t->mode != LUM_RASTER_FIXED) {
+        lum_raster_barycentrics(t, bx + bit % BLOCK, by + bit / BLOCK, l);
+        return;
+    }
+    const double i = bit % BLOCK, j = bit / BLOCK;
+    for (int k = 0; k < 3; k++)
+        l[k] = (float)((be->e00[k] + j * be->step_y[k] + i * be->step_x[k]) * t->inv_area2);
+}
+
+/* Store a batch's colours: clamp to [0, 1] and round to 8 bits (lum_quantize_channel, in a
+ * loop over the batch), then write each pixel's four bytes. */
+static void store_batch(lum_framebuffer *fb, const lum_fragment_batch *b, const lum_vec4 *color)
+{
+    uint8_t q[LUM_FRAGMENT_BATCH][4];
+    for (int i = 0; i < b->count; i++) {
+        q[i][0] = lum_quantize_channel(color[i].x);
+        q[i][1] = lum_quantize_channel(color[i].y);
+        q[i][2] = lum_quantize_channel(color[i].z);
+        q[i][3] = lum_quantize_channel(color[i].w);
+    }
+    for (int i = 0; i < b->count; i++)
+        memcpy(&fb->rgba[((size_t)b->y[i] * fb->width + b->x[i]) * 4], q[i], 4);
 }
 
 /* Depth-test the covered pixels of one block, then shade the survivors as one batch. */
@@ -165,19 +233,24 @@ static block_mask shade_block(lum_framebuffer *fb, const lum_setup_triangle *t,
                               const lum_program *p, lum_depth_state depth, int bx, int by,
                               block_mask covered, lum_stats *stats)
 {
+    block_edges be;
+    if (t->mode == LUM_RASTER_FIXED)
+        block_edges_init(t, bx, by, &be);
+
     block_mask passed = 0;
     lum_fragment_batch batch;
-    float lambda[LUM_FRAGMENT_BATCH][3];
-    batch.count = 0;
+    batch_weights bw;
+    int n = 0;
     batch.front_facing = t->front_facing;
-    for (int bit = 0; bit < BLOCK * BLOCK; bit++) {
-        if (!(covered >> bit & 1))
-            continue;
+    const float z0 = t->z[0], z1 = t->z[1], z2 = t->z[2];
+    for (block_mask m = covered; m; m &= m - 1) {
+        int bit = __builtin_ctzll(m);
         int x = bx + bit % BLOCK, y = by + bit / BLOCK;
-        float *l = lambda[batch.count];
-        lum_raster_barycentrics(t, x, y, l);
+        float l[3];
+        pixel_weights(t, &be, bx, by, bit, l);
+        const float l0 = l[0], l1 = l[1], l2 = l[2];
         /* Depth is linear in screen space: z = sum lambda_k z_k (GL 2.1 section 3.5.1). */
-        float z = l[0] * t->z[0] + l[1] * t->z[1] + l[2] * t->z[2];
+        float z = l0 * z0 + l1 * z1 + l2 * z2;
         z = z < 0.0f ? 0.0f : z < DEPTH_MAX ? z : DEPTH_MAX;
         float *stored = &fb->depth[(size_t)y * fb->width + x];
         if (depth.depth_test && !(z < *stored))
@@ -185,19 +258,22 @@ static block_mask shade_block(lum_framebuffer *fb, const lum_setup_triangle *t,
         if (depth.depth_write)
             *stored = z;
         passed |= (block_mask)1 << bit;
-        batch.x[batch.count] = x;
-        batch.y[batch.count] = y;
-        batch.depth[batch.count] = z;
-        batch.count++;
+        batch.x[n] = x;
+        batch.y[n] = y;
+        batch.depth[n] = z;
+        bw.lambda[0][n] = l0;
+        bw.lambda[1][n] = l1;
+        bw.lambda[2][n] = l2;
+        n++;
     }
-    stats->fragments_passed_depth += batch.count;
-    if (batch.count == 0)
+    batch.count = n;
+    stats->fragments_passed_depth += n;
+    if (n == 0)
         return 0;
-    interpolate_varyings(t, p, &batch, lambda);
+    interpolate_varyings(t, p, &batch, &bw);
     lum_vec4 color[LUM_FRAGMENT_BATCH];
     p->fragment(p->uniforms, &batch, color);
-    for (int i = 0; i < batch.count; i++)
-        lum_framebuffer_store(fb, batch.x[i], batch.y[i], color[i]);
+    store_batch(fb, &batch, color);
     return passed;
 }
 

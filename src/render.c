@@ -315,6 +315,7 @@ static bool draw_batch(const lum_render_plan *plan, const lum_render_batch *b,
     u.color_material = o->color_material;
     u.output = request->output;
     u.output_light = request->output_light;
+    lum_lighting_uniforms_prepare(&u);
     lum_draw_call call = {
         .vertices = b->vertices,
         .vertex_count = b->vertex_count,

@@ -162,6 +162,27 @@ static void phong_fs(const void *uniforms, const lum_fragment_batch *b, lum_vec4
     }
 }
 
+/* phong_fs for a material the same at every fragment, through the batch plan: the same
+ * colours bit for bit (lighting_batch.c), with the loops vectorized. */
+static void phong_batch_fs(const void *uniforms, const lum_fragment_batch *b, lum_vec4 *out)
+{
+    const lum_lighting_uniforms *u = uniforms;
+    const float(*v)[LUM_FRAGMENT_BATCH] = b->varying;
+    float r[LUM_FRAGMENT_BATCH], g[LUM_FRAGMENT_BATCH], bl[LUM_FRAGMENT_BATCH];
+    lum_light_evaluate_batch(&u->batch, b->count, v[PHONG_P_X], v[PHONG_P_Y], v[PHONG_P_Z],
+                             v[PHONG_N_X], v[PHONG_N_Y], v[PHONG_N_Z], r, g, bl);
+    const float alpha = u->material.alpha;
+    for (int i = 0; i < b->count; i++)
+        out[i] = (lum_vec4){r[i], g[i], bl[i], alpha};
+}
+
+void lum_lighting_uniforms_prepare(lum_lighting_uniforms *u)
+{
+    lum_light_batch_plan_init(&u->batch, &u->light_model, u->lights, u->light_count,
+                              &u->material);
+    u->batch_ready = true;
+}
+
 /* phong_fs writing one part of the equation instead of the sum. */
 static void phong_output_fs(const void *uniforms, const lum_fragment_batch *b, lum_vec4 *out)
 {
@@ -181,7 +202,11 @@ lum_program lum_program_lit(lum_shading shading, const lum_lighting_uniforms *un
     p.uniforms = uniforms;
     if (shading == LUM_SHADING_PHONG) {
         p.vertex = phong_vs;
-        p.fragment = uniforms->output == LUM_OUTPUT_COLOR ? phong_fs : phong_output_fs;
+        /* The batch path needs one material for the whole draw (no colour material). */
+        bool batch = uniforms->batch_ready && uniforms->color_material == LUM_COLOR_MATERIAL_NONE;
+        p.fragment = uniforms->output != LUM_OUTPUT_COLOR ? phong_output_fs
+                     : batch                              ? phong_batch_fs
+                                                          : phong_fs;
         p.varying_count = uniforms->color_material != LUM_COLOR_MATERIAL_NONE
                               ? PHONG_COUNT_WITH_COLOR
                               : PHONG_COUNT_WITHOUT_COLOR;

@@ -20,6 +20,9 @@
 #ifndef LUMINA_LIGHTING_H
 #define LUMINA_LIGHTING_H
 
+#include <stdint.h>
+#include <string.h>
+
 #include "lumina/math.h"
 
 #define LUM_MAX_LIGHTS 64
@@ -119,5 +122,94 @@ lum_light_terms lum_light_evaluate_terms(const lum_light_model *lm, const lum_li
 lum_vec3 lum_light_evaluate(const lum_light_model *lm, const lum_light *lights, int light_count,
                             const lum_material *m, lum_vec3 p_eye, lum_vec3 n_eye);
 lum_vec3 lum_light_terms_sum(const lum_light_terms *t);
+
+/* x^s for x in [0, 1] and s >= 0 (finite), by hand so that it vectorizes in the batch
+ * loops and the scalar and batch paths agree bit for bit:
+ *   x^s = 2^(s log2 x),  x = m 2^e with m in [sqrt(1/2), sqrt(2)),
+ *   log2 m = (2 / ln 2) atanh(t) = (2 / ln 2) (t + t^3/3 + t^5/5 + t^7/7 + t^9/9),  t = (m-1)/(m+1)
+ *     (|t| <= 0.172, so the next term is below 3e-10),
+ *   2^y = 2^k 2^f, k = trunc(y) <= 0, f = y - k in (-1, 0], 2^f = sum_{i<=8} (f ln 2)^i / i!
+ *     (remainder below 1e-7).
+ * The relative error against pow in double is below 2e-6 wherever the result is above 1e-3
+ * (tests/test_lighting.c measures it), far below a 1/255 step. Exact where the equation needs
+ * exactness: x^0 = 1 (also 0^0, GL's rule), x^1 = x, 1^s = 1, 0^s = 0 for s > 0; results
+ * below 2^-126 (x below 2^-126, or s log2 x < -126) are 0: an underflow, never a denormal. */
+static inline float lum_pow_unit(float x, float s)
+{
+    uint32_t bits;
+    memcpy(&bits, &x, sizeof bits);
+    int e = (int)(bits >> 23) - 127;
+    uint32_t mantissa = (bits & 0x007fffffu) | 0x3f800000u; /* m in [1, 2) */
+    float m;
+    memcpy(&m, &mantissa, sizeof m);
+    bool high = m > 1.41421356f;
+    m = high ? 0.5f * m : m;
+    e = high ? e + 1 : e;
+    float t = (m - 1.0f) / (m + 1.0f), t2 = t * t;
+    float series = t + t * (t2 * (1.0f / 3 + t2 * (1.0f / 5 + t2 * (1.0f / 7 + t2 * (1.0f / 9)))));
+    float log2_x = (float)e + 2.88539008f * series; /* 2 / ln 2 */
+    /* s above 2^100 gives the same 0 (or 1 at x = 1) as s = 2^100, and keeps s log2 x
+     * finite: |log2 x| <= 150. */
+    float y = (s < 0x1p100f ? s : 0x1p100f) * log2_x;
+    bool underflow = y < -126.0f || x < 0x1p-126f;
+    y = y < -126.0f ? -126.0f : y;
+    int k = (int)y;
+    float f = (y - (float)k) * 0.693147181f; /* ln 2 */
+    float p = 1.0f + f * (1.0f + f * (0.5f + f * (1.0f / 6 + f * (1.0f / 24 + f * (1.0f / 120 +
+              f * (1.0f / 720 + f * (1.0f / 5040 + f * (1.0f / 40320))))))));
+    uint32_t scale_bits = (uint32_t)(k + 127) << 23;
+    float scale;
+    memcpy(&scale, &scale_bits, sizeof scale);
+    float r = p * scale;
+    r = underflow ? 0.0f : r;
+    r = s == 1.0f ? x : r;
+    return s == 0.0f ? 1.0f : r;
+}
+
+/* x^s for the cosine x of two unit vectors, x clamped to [0, 1] first (a NaN to 0), with
+ * GL's 0^0 = 1. Clamping matters: a cosine that rounding pushed one ulp above 1 would
+ * otherwise overflow for a huge exponent. */
+static inline float lum_cosine_power(float x, float s)
+{
+    float c = x > 0.0f ? (x < 1.0f ? x : 1.0f) : 0.0f;
+    return lum_pow_unit(c, s);
+}
+
+/* ---- the same equation over a batch of points (lighting_batch.c) ---- */
+
+#define LUM_LIGHT_BATCH 64 /* points per lum_light_evaluate_batch call, at most */
+
+/* What one light needs, decided once per draw. */
+typedef struct {
+    bool directional;          /* w = 0: L, attenuation and spot are the same everywhere */
+    lum_vec3 direction;        /* directional: L */
+    float weight;              /* directional: attenuation (1) * spot */
+    lum_vec3 point;            /* point light: its position xyz / w */
+    bool constant_attenuation; /* point light with kl = kq = 0: attenuation 1 / kc */
+    float attenuation;         /* that constant */
+    bool spot;                 /* cutoff != 180 */
+    lum_vec3 ambient, diffuse, specular;       /* light colour * material colour */
+    bool has_ambient, has_diffuse, has_specular; /* which of those are not zero */
+} lum_light_batch_light;
+
+typedef struct {
+    lum_light_model light_model;
+    lum_material material;
+    const lum_light *lights; /* borrowed */
+    int light_count;
+    lum_vec3 emission, global_ambient;
+    lum_light_batch_light light[LUM_MAX_LIGHTS];
+} lum_light_batch_plan;
+
+/* Decide, once per draw, which parts of the equation the lights and the material need. */
+void lum_light_batch_plan_init(lum_light_batch_plan *plan, const lum_light_model *lm,
+                               const lum_light *lights, int light_count, const lum_material *m);
+
+/* lum_light_evaluate at n <= LUM_LIGHT_BATCH points (eye-space positions p, normals n of
+ * any length, structure of arrays), writing the unclamped colours to r, g, b; the same
+ * result bit for bit, computed one light at a time over the whole batch. */
+void lum_light_evaluate_batch(const lum_light_batch_plan *plan, int n, const float *px,
+                              const float *py, const float *pz, const float *nx,
+                              const float *ny, const float *nz, float *r, float *g, float *b);
 
 #endif

@@ -35,6 +35,23 @@ static inline lum_vec3 lum_vec3_cross(lum_vec3 a, lum_vec3 b)
 static inline lum_vec3 lum_vec4_xyz(lum_vec4 v) { return (lum_vec3){v.x, v.y, v.z}; }
 static inline bool lum_vec3_is_finite(lum_vec3 v) { return isfinite(v.x) && isfinite(v.y) && isfinite(v.z); }
 
+/* The largest component magnitude, with plain comparisons (as the batch loops use), so
+ * NaN components may be skipped: callers check finiteness separately. */
+static inline float lum_vec3_max_abs(lum_vec3 v)
+{
+    float ax = fabsf(v.x), ay = fabsf(v.y), az = fabsf(v.z);
+    float s = ax > ay ? ax : ay;
+    return s > az ? s : az;
+}
+/* Whether |v| = sqrt(v.v) may be computed directly: with the largest component in
+ * [2^-50, 2^50] the squares stay within [2^-100, 3 2^100], far from overflow, and the
+ * ones that underflow are too small to change the sum. Outside it the length is scaled
+ * first. Shared by lum_vec3_length/normalize and the batch lighting, which must agree bit
+ * for bit. */
+static inline bool lum_vec3_plain_length_is_safe(float max_abs)
+{
+    return max_abs >= 0x1p-50f && max_abs <= 0x1p50f;
+}
 /* Length without overflow or underflow: scale by the largest component first, so a
  * normal of length 1e-40 (denormal) or 1e30 (its square overflows) still has a length. */
 float lum_vec3_length(lum_vec3 v);

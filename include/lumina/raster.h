@@ -50,8 +50,14 @@ bool lum_framebuffer_init(lum_framebuffer *fb, int width, int height, lum_error 
 void lum_framebuffer_free(lum_framebuffer *fb);
 /* Fill colour (clamped and quantized like any fragment) and depth 1 (the far plane). */
 void lum_framebuffer_clear(lum_framebuffer *fb, lum_vec4 color);
-/* round(clamp(c, 0, 1) * 255): NaN becomes 0, so no NaN ever reaches a pixel. */
-uint8_t lum_quantize_channel(float c);
+/* round(clamp(c, 0, 1) * 255): NaN becomes 0, so no NaN ever reaches a pixel. Inline: the
+ * raster loop calls it four times per fragment. */
+static inline uint8_t lum_quantize_channel(float c)
+{
+    /* Written so that NaN fails both comparisons and becomes 0. */
+    float clamped = c > 0.0f ? (c < 1.0f ? c : 1.0f) : 0.0f;
+    return (uint8_t)(clamped * 255.0f + 0.5f);
+}
 void lum_framebuffer_store(lum_framebuffer *fb, int x, int y, lum_vec4 color);
 
 /* What each stage did during one draw (or a whole frame, summed). */

@@ -108,7 +108,14 @@ typedef struct {
     lum_color_material color_material; /* which material colours the vertex colour replaces */
     lum_shading_output output;         /* LUM_OUTPUT_COLOR for the image itself */
     int output_light;                  /* the light of the ATTENUATION and SPOT outputs */
+    /* Filled by lum_lighting_uniforms_prepare: the Phong shader's batch plan (lighting.h).
+     * Without it (batch_ready false) every fragment goes through lum_light_evaluate. */
+    bool batch_ready;
+    lum_light_batch_plan batch;
 } lum_lighting_uniforms;
+
+/* Make the per-draw plan of the fast paths, once the other fields are set. */
+void lum_lighting_uniforms_prepare(lum_lighting_uniforms *u);
 
 /* flat:    the equation per vertex (at the vertex's position and normal), colour FLAT, so the
  *          provoking vertex lights the whole triangle; with a face-normal mesh that is one
