@@ -4,8 +4,11 @@
 #define _POSIX_C_SOURCE 199309L
 #include "lumina/raster.h"
 
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <time.h>
+
+#include "lumina/threads.h"
 
 static bool clip_position_is_finite(const lum_clip_vertex *v)
 {
@@ -33,6 +36,17 @@ static void count_setup_result(lum_setup_result r, lum_stats *stats)
         stats->triangles_outside++;
 }
 
+/* The raster stage's counters of one thread added to the draw's (the others are counted
+ * on the calling thread). */
+static void add_raster_stats(lum_stats *to, const lum_stats *from)
+{
+    to->blocks_visited += from->blocks_visited;
+    to->blocks_rejected += from->blocks_rejected;
+    to->blocks_accepted_whole += from->blocks_accepted_whole;
+    to->fragments_covered += from->fragments_covered;
+    to->fragments_passed_depth += from->fragments_passed_depth;
+}
+
 static void draw_piece(lum_framebuffer *fb, const lum_draw_call *call, const lum_clip_vertex *a,
                        const lum_clip_vertex *b, const lum_clip_vertex *c, const float *provoking,
                        int triangle_id, bool clipped, unsigned outline_edges,
@@ -54,30 +68,36 @@ static void draw_piece(lum_framebuffer *fb, const lum_draw_call *call, const lum
     stats->seconds_raster += now(call->measure_time) - t1;
 }
 
-bool lum_draw(lum_framebuffer *fb, const lum_draw_call *call, lum_stats *stats, lum_error *err)
+/* A triangle's three shaded vertices, or false (counted) when an index is out of range or
+ * a position is not finite. */
+static bool triangle_vertices(const lum_draw_call *call, const lum_clip_vertex *shaded, int i,
+                              const lum_clip_vertex *v[3], lum_stats *stats)
 {
-    lum_clip_vertex *shaded = malloc((size_t)(call->vertex_count > 0 ? call->vertex_count : 1) *
-                                     sizeof *shaded);
-    if (!shaded)
-        return lum_fail_oom(err, NULL);
-    double t0 = now(call->measure_time);
-    lum_shade_vertices(&call->program, call->vertices, call->vertex_count, shaded);
-    stats->seconds_vertex += now(call->measure_time) - t0;
-    stats->vertices_shaded += call->vertex_count;
+    const uint32_t *idx = &call->indices[3 * i];
+    stats->triangles_in++;
+    if (idx[0] >= (uint32_t)call->vertex_count || idx[1] >= (uint32_t)call->vertex_count ||
+        idx[2] >= (uint32_t)call->vertex_count)
+        return false; /* meshes are validated on load; a bad index is skipped, never read */
+    for (int k = 0; k < 3; k++)
+        v[k] = &shaded[idx[k]];
+    if (!clip_position_is_finite(v[0]) || !clip_position_is_finite(v[1]) ||
+        !clip_position_is_finite(v[2])) {
+        stats->triangles_discarded_nonfinite++;
+        return false;
+    }
+    return true;
+}
 
+/* The single-threaded draw: each triangle is clipped, set up and rasterized at once (and
+ * the raster hooks see them in order). */
+static void draw_immediate(lum_framebuffer *fb, const lum_draw_call *call,
+                           const lum_clip_vertex *shaded, lum_stats *stats)
+{
     lum_clip_planes planes = lum_clip_planes_for_viewport(fb->width, fb->height, call->finite_far);
     for (int i = 0; i < call->triangle_count; i++) {
-        const uint32_t *idx = &call->indices[3 * i];
-        stats->triangles_in++;
-        if (idx[0] >= (uint32_t)call->vertex_count || idx[1] >= (uint32_t)call->vertex_count ||
-            idx[2] >= (uint32_t)call->vertex_count)
-            continue; /* meshes are validated on load; a bad index is skipped, never read */
-        const lum_clip_vertex *v[3] = {&shaded[idx[0]], &shaded[idx[1]], &shaded[idx[2]]};
-        if (!clip_position_is_finite(v[0]) || !clip_position_is_finite(v[1]) ||
-            !clip_position_is_finite(v[2])) {
-            stats->triangles_discarded_nonfinite++;
+        const lum_clip_vertex *v[3];
+        if (!triangle_vertices(call, shaded, i, v, stats))
             continue;
-        }
         double t1 = now(call->measure_time);
         lum_clip_vertex poly[LUM_CLIP_MAX_VERTICES];
         bool clipped;
@@ -103,6 +123,233 @@ bool lum_draw(lum_framebuffer *fb, const lum_draw_call *call, lum_stats *stats, 
                        stats);
         }
     }
-    free(shaded);
+}
+
+/* ---- the threaded draw: setup in order, bin to screen tiles, rasterize tiles in parallel ----
+ *
+ * Each tile is rasterized by one thread, its triangles in submission order, so every
+ * pixel sees the same fragments in the same order as on one thread: the image is the same
+ * byte for byte for any thread count. Triangles are set up on the calling thread into a
+ * bounded buffer (clip pieces get their vertices from a pool of the same lifetime); when
+ * either fills up, or at the end, the buffer is binned and rasterized ("flushed"). */
+
+#define TILE 64                  /* pixels; a multiple of the raster's 8x8 blocks */
+#define PENDING_TRIANGLES 4096   /* set-up triangles between two flushes */
+#define PENDING_CLIP_VERTICES 4096
+
+typedef struct {
+    lum_framebuffer *fb;
+    const lum_draw_call *call;
+    lum_setup_triangle *tris;
+    int tri_count;
+    lum_clip_vertex *pool;
+    int pool_count;
+    int tiles_x, tiles_y;
+    int *tile_first;   /* tiles_x * tiles_y + 1 offsets into tile_tris */
+    int *tile_tris;    /* triangle numbers per tile, in submission order */
+    int tile_tris_cap;
+    atomic_int next_tile;
+    lum_stats thread_stats[LUM_MAX_THREADS];
+} tiled_draw;
+
+/* The tiles a triangle's pixel bounding box touches, inclusive. */
+static void tile_range(const lum_setup_triangle *t, int *tx0, int *ty0, int *tx1, int *ty1)
+{
+    *tx0 = t->min_x / TILE;
+    *ty0 = t->min_y / TILE;
+    *tx1 = t->max_x / TILE;
+    *ty1 = t->max_y / TILE;
+}
+
+/* Counting sort of the pending triangles into their tiles (CSR lists). */
+static bool bin_triangles(tiled_draw *d)
+{
+    int tiles = d->tiles_x * d->tiles_y;
+    for (int k = 0; k <= tiles; k++)
+        d->tile_first[k] = 0;
+    long refs = 0;
+    for (int i = 0; i < d->tri_count; i++) {
+        int tx0, ty0, tx1, ty1;
+        tile_range(&d->tris[i], &tx0, &ty0, &tx1, &ty1);
+        for (int ty = ty0; ty <= ty1; ty++)
+            for (int tx = tx0; tx <= tx1; tx++)
+                d->tile_first[ty * d->tiles_x + tx + 1]++;
+        refs += (long)(tx1 - tx0 + 1) * (ty1 - ty0 + 1);
+    }
+    if (refs > d->tile_tris_cap) {
+        int *grown = realloc(d->tile_tris, (size_t)refs * sizeof *grown);
+        if (!grown)
+            return false;
+        d->tile_tris = grown;
+        d->tile_tris_cap = (int)refs;
+    }
+    for (int k = 0; k < tiles; k++)
+        d->tile_first[k + 1] += d->tile_first[k];
+    /* fill with a cursor per tile, reusing the counts: next = first, moving up */
+    int *next = d->tile_first; /* shifted below: next[k] starts at first[k] */
+    for (int k = tiles; k > 0; k--)
+        next[k] = next[k - 1];
+    next[0] = 0;
+    for (int i = 0; i < d->tri_count; i++) {
+        int tx0, ty0, tx1, ty1;
+        tile_range(&d->tris[i], &tx0, &ty0, &tx1, &ty1);
+        for (int ty = ty0; ty <= ty1; ty++)
+            for (int tx = tx0; tx <= tx1; tx++)
+                d->tile_tris[next[ty * d->tiles_x + tx + 1]++] = i;
+    }
+    /* now next[k + 1] = the end of tile k = first[k + 1]: tile_first is the CSR index */
     return true;
+}
+
+static void raster_tiles_job(void *ctx, int thread)
+{
+    tiled_draw *d = ctx;
+    const int tiles = d->tiles_x * d->tiles_y;
+    lum_stats *stats = &d->thread_stats[thread];
+    for (;;) {
+        int tile = atomic_fetch_add(&d->next_tile, 1);
+        if (tile >= tiles)
+            return;
+        int x0 = (tile % d->tiles_x) * TILE, y0 = (tile / d->tiles_x) * TILE;
+        int x1 = x0 + TILE - 1 < d->fb->width - 1 ? x0 + TILE - 1 : d->fb->width - 1;
+        int y1 = y0 + TILE - 1 < d->fb->height - 1 ? y0 + TILE - 1 : d->fb->height - 1;
+        for (int k = d->tile_first[tile]; k < d->tile_first[tile + 1]; k++)
+            lum_raster_triangle_in_tile(d->fb, &d->tris[d->tile_tris[k]], &d->call->program,
+                                        d->call->depth, x0, y0, x1, y1, stats);
+    }
+}
+
+static bool flush(tiled_draw *d, lum_stats *stats)
+{
+    if (d->tri_count == 0)
+        return true;
+    double t0 = now(d->call->measure_time);
+    if (!bin_triangles(d))
+        return false;
+    atomic_store(&d->next_tile, 0);
+    lum_thread_pool_run(d->call->pool, raster_tiles_job, d);
+    stats->seconds_raster += now(d->call->measure_time) - t0;
+    d->tri_count = 0;
+    d->pool_count = 0;
+    return true;
+}
+
+/* Set up one piece into the pending buffer; false when setup rejected it. */
+static void setup_pending(tiled_draw *d, const lum_clip_vertex *a, const lum_clip_vertex *b,
+                          const lum_clip_vertex *c, const float *provoking, bool clipped,
+                          unsigned outline_edges, lum_stats *stats)
+{
+    const lum_draw_call *call = d->call;
+    double t0 = now(call->measure_time);
+    lum_setup_triangle *t = &d->tris[d->tri_count];
+    lum_setup_result r = lum_setup(t, a, b, c, provoking, d->fb->width, d->fb->height,
+                                   call->raster, call->subpixel_bits, call->cull);
+    stats->seconds_setup += now(call->measure_time) - t0;
+    if (r != LUM_SETUP_OK) {
+        count_setup_result(r, stats);
+        return;
+    }
+    t->clipped = clipped;
+    t->outline_edges = outline_edges;
+    stats->triangles_rasterized++;
+    d->tri_count++;
+}
+
+typedef struct {
+    const lum_draw_call *call;
+    lum_clip_vertex *shaded;
+} vertex_job;
+
+/* Thread t of T shades vertices [t n / T, (t + 1) n / T): whole ranges, each written once. */
+static void shade_vertices_job(void *ctx, int thread)
+{
+    const vertex_job *j = ctx;
+    int threads = lum_thread_pool_size(j->call->pool);
+    long n = j->call->vertex_count;
+    int lo = (int)(n * thread / threads), hi = (int)(n * (thread + 1) / threads);
+    lum_shade_vertices(&j->call->program, j->call->vertices + lo, hi - lo, j->shaded + lo);
+}
+
+static bool draw_tiled(lum_framebuffer *fb, const lum_draw_call *call,
+                       const lum_clip_vertex *shaded, lum_stats *stats, lum_error *err)
+{
+    tiled_draw *d = calloc(1, sizeof *d);
+    if (!d)
+        return lum_fail_oom(err, NULL);
+    d->fb = fb;
+    d->call = call;
+    d->tiles_x = (fb->width + TILE - 1) / TILE;
+    d->tiles_y = (fb->height + TILE - 1) / TILE;
+    d->tris = malloc(PENDING_TRIANGLES * sizeof *d->tris);
+    d->pool = malloc(PENDING_CLIP_VERTICES * sizeof *d->pool);
+    d->tile_first = malloc(((size_t)d->tiles_x * d->tiles_y + 1) * sizeof *d->tile_first);
+    bool ok = d->tris && d->pool && d->tile_first;
+    lum_clip_planes planes = lum_clip_planes_for_viewport(fb->width, fb->height, call->finite_far);
+    for (int i = 0; ok && i < call->triangle_count; i++) {
+        const lum_clip_vertex *v[3];
+        if (!triangle_vertices(call, shaded, i, v, stats))
+            continue;
+        double t1 = now(call->measure_time);
+        lum_clip_vertex poly[LUM_CLIP_MAX_VERTICES];
+        bool clipped;
+        int n = lum_clip_triangle(v, &planes, call->program.varying_count, poly, &clipped);
+        stats->seconds_clip += now(call->measure_time) - t1;
+        if (n < 3) {
+            stats->triangles_outside++;
+            continue;
+        }
+        int pieces = clipped ? n - 2 : 1;
+        if ((d->tri_count + pieces > PENDING_TRIANGLES ||
+             (clipped && d->pool_count + n > PENDING_CLIP_VERTICES)) &&
+            !(ok = flush(d, stats)))
+            break;
+        const float *provoking = v[2]->varyings;
+        if (!clipped) {
+            setup_pending(d, v[0], v[1], v[2], provoking, false, 7u, stats);
+            continue;
+        }
+        stats->triangles_clipped++;
+        lum_clip_vertex *kept = &d->pool[d->pool_count];
+        for (int k = 0; k < n; k++)
+            kept[k] = poly[k];
+        d->pool_count += n;
+        for (int k = 1; k + 1 < n; k++) {
+            stats->clip_triangles_out++;
+            unsigned outline = 2u | (k == 1 ? 1u : 0u) | (k + 2 == n ? 4u : 0u);
+            setup_pending(d, &kept[0], &kept[k], &kept[k + 1], provoking, true, outline, stats);
+        }
+    }
+    ok = ok && flush(d, stats);
+    if (!ok)
+        lum_fail_oom(err, NULL);
+    int threads = lum_thread_pool_size(call->pool);
+    for (int t = 0; t < threads; t++)
+        add_raster_stats(stats, &d->thread_stats[t]);
+    free(d->tris);
+    free(d->pool);
+    free(d->tile_first);
+    free(d->tile_tris);
+    free(d);
+    return ok;
+}
+
+bool lum_draw(lum_framebuffer *fb, const lum_draw_call *call, lum_stats *stats, lum_error *err)
+{
+    lum_clip_vertex *shaded = malloc((size_t)(call->vertex_count > 0 ? call->vertex_count : 1) *
+                                     sizeof *shaded);
+    if (!shaded)
+        return lum_fail_oom(err, NULL);
+    double t0 = now(call->measure_time);
+    vertex_job vj = {call, shaded};
+    lum_thread_pool_run(call->pool, shade_vertices_job, &vj);
+    stats->seconds_vertex += now(call->measure_time) - t0;
+    stats->vertices_shaded += call->vertex_count;
+
+    bool ok = true;
+    if (lum_thread_pool_size(call->pool) > 1 && !call->hooks)
+        ok = draw_tiled(fb, call, shaded, stats, err);
+    else
+        draw_immediate(fb, call, shaded, stats);
+    free(shaded);
+    return ok;
 }

@@ -277,16 +277,18 @@ static block_mask shade_block(lum_framebuffer *fb, const lum_setup_triangle *t,
     return passed;
 }
 
-void lum_raster_triangle(lum_framebuffer *fb, const lum_setup_triangle *t, const lum_program *p,
-                         lum_depth_state depth, int triangle_id, const lum_raster_hooks *hooks,
-                         lum_stats *stats)
+/* Walk the 8x8 blocks of t's bounding box that lie in the inclusive rectangle
+ * [x0, x1] x [y0, y1] (whole blocks: the rectangle's sides are multiples of 8 or the
+ * viewport's), test coverage, depth-test and shade. */
+static void raster_blocks(lum_framebuffer *fb, const lum_setup_triangle *t, const lum_program *p,
+                          lum_depth_state depth, int triangle_id, const lum_raster_hooks *hooks,
+                          int x0, int y0, int x1, int y1, lum_stats *stats)
 {
-    stats->triangles_rasterized++;
-    if (hooks && hooks->triangle)
-        hooks->triangle(hooks->ctx, t, triangle_id);
-    int bx0 = t->min_x & ~(BLOCK - 1), by0 = t->min_y & ~(BLOCK - 1);
-    for (int by = by0; by <= t->max_y; by += BLOCK)
-        for (int bx = bx0; bx <= t->max_x; bx += BLOCK) {
+    int min_x = t->min_x > x0 ? t->min_x : x0, max_x = t->max_x < x1 ? t->max_x : x1;
+    int min_y = t->min_y > y0 ? t->min_y : y0, max_y = t->max_y < y1 ? t->max_y : y1;
+    int bx0 = min_x & ~(BLOCK - 1), by0 = min_y & ~(BLOCK - 1);
+    for (int by = by0; by <= max_y; by += BLOCK)
+        for (int bx = bx0; bx <= max_x; bx += BLOCK) {
             stats->blocks_visited++;
             block_mask m = t->mode == LUM_RASTER_FIXED ? coverage_fixed(t, bx, by, stats)
                                                        : coverage_float(t, bx, by);
@@ -297,4 +299,22 @@ void lum_raster_triangle(lum_framebuffer *fb, const lum_setup_triangle *t, const
             if (hooks && hooks->block)
                 hooks->block(hooks->ctx, t, p, triangle_id, bx, by, m, passed);
         }
+}
+
+void lum_raster_triangle(lum_framebuffer *fb, const lum_setup_triangle *t, const lum_program *p,
+                         lum_depth_state depth, int triangle_id, const lum_raster_hooks *hooks,
+                         lum_stats *stats)
+{
+    stats->triangles_rasterized++;
+    if (hooks && hooks->triangle)
+        hooks->triangle(hooks->ctx, t, triangle_id);
+    raster_blocks(fb, t, p, depth, triangle_id, hooks, 0, 0, fb->width - 1, fb->height - 1,
+                  stats);
+}
+
+void lum_raster_triangle_in_tile(lum_framebuffer *fb, const lum_setup_triangle *t,
+                                 const lum_program *p, lum_depth_state depth, int x0, int y0,
+                                 int x1, int y1, lum_stats *stats)
+{
+    raster_blocks(fb, t, p, depth, 0, NULL, x0, y0, x1, y1, stats);
 }

@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "lumina/threads.h"
+
 lum_mat4 lum_scene_view_matrix(const lum_scene *scene)
 {
     const lum_camera *c = &scene->camera;
@@ -299,8 +301,8 @@ void lum_render_plan_free(lum_render_plan *plan)
 }
 
 static bool draw_batch(const lum_render_plan *plan, const lum_render_batch *b,
-                       const lum_render_request *request, lum_framebuffer *fb, lum_stats *stats,
-                       lum_error *err)
+                       const lum_render_request *request, lum_thread_pool *pool,
+                       lum_framebuffer *fb, lum_stats *stats, lum_error *err)
 {
     const lum_scene *s = plan->scene;
     const lum_scene_object *o = &s->objects[b->object_index];
@@ -329,6 +331,7 @@ static bool draw_batch(const lum_render_plan *plan, const lum_render_batch *b,
         .depth = {.depth_test = true, .depth_write = true},
         .hooks = request->hooks,
         .measure_time = request->measure_time,
+        .pool = pool,
     };
     if (request->before_draw)
         request->before_draw(request->ctx, b->object_index, &call);
@@ -351,10 +354,16 @@ bool lum_render_frame(const lum_render_plan *plan, const lum_render_request *req
             return false;
     }
     lum_framebuffer_clear(fb, scene->background);
-    for (int i = 0; i < plan->batch_count; i++)
-        if (!draw_batch(plan, &plan->batches[i], request, fb, stats, err))
-            return false;
-    return true;
+    /* The tools that observe the raster (request->hooks) draw on one thread. Without the
+     * workers (they could not be started) the frame is drawn on this thread alone: the
+     * same image. */
+    int threads = scene->options.threads > 0 ? scene->options.threads : lum_thread_count_default();
+    lum_thread_pool *pool = threads > 1 && !request->hooks ? lum_thread_pool_create(threads) : NULL;
+    bool ok = true;
+    for (int i = 0; ok && i < plan->batch_count; i++)
+        ok = draw_batch(plan, &plan->batches[i], request, pool, fb, stats, err);
+    lum_thread_pool_destroy(pool);
+    return ok;
 }
 
 bool lum_render_scene(const lum_scene *scene, lum_framebuffer *fb, lum_stats *stats,

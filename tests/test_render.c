@@ -375,6 +375,71 @@ static void test_obj_materials_render(void **state)
     remove("/tmp/lumina-test-materials.obj");
 }
 
+/* The threaded draw bins triangles to 64x64 tiles and rasterizes the tiles in parallel;
+ * each pixel must still see the same fragments in the same order, so the image and the
+ * depth buffer are the same byte for byte for every thread count. The scene is built to
+ * reach every part of that path: a sphere of 9216 triangles (more than one buffer of
+ * pending triangles, so several flushes), a plane that the near plane cuts (clipped pieces
+ * from the vertex pool), triangles larger than a tile, an image whose size is not a
+ * multiple of the tile, and all three shading modes and both raster paths. */
+static const char THREADS_SCENE[] =
+    "size 203 149\n"
+    "background 0.1 0.1 0.1\n"
+    "camera {\n eye 0 0.3 2.2\n target 0 0 0\n up 0 1 0\n perspective 60 0.5 20\n}\n"
+    "light_model {\n ambient 0.2\n viewer local\n}\n"
+    "light {\n position 2 2.5 3 1\n diffuse 1\n specular 1\n}\n"
+    "light {\n position 0 3 1 1\n spot 0 -1 -0.3 25 8\n diffuse 0.9 0.8 0.6\n"
+    " attenuation 1 0.1 0.02\n}\n"
+    "material shiny {\n diffuse 0.8 0.45 0.3\n specular 0.6\n shininess 32\n}\n"
+    "object sphere {\n parallels 48\n meridians 96\n material shiny\n}\n"
+    "object plane {\n size 8\n segments 3\n rotate -80 1 0 0\n translate 0 -0.6 1\n}\n";
+
+static void render_with_threads(lum_scene *scene, int threads, lum_framebuffer *fb,
+                                lum_stats *stats)
+{
+    lum_error err = {0};
+    scene->options.threads = threads;
+    *stats = (lum_stats){0};
+    if (!lum_render_scene_with(scene, NULL, fb, stats, &err))
+        fail_msg("render failed: %s", err.message);
+}
+
+static void test_same_image_for_every_thread_count(void **state)
+{
+    (void)state;
+    static const lum_shading shadings[] = {LUM_SHADING_FLAT, LUM_SHADING_GOURAUD,
+                                           LUM_SHADING_PHONG};
+    for (int variant = 0; variant < 6; variant++) {
+        lum_scene scene;
+        lum_error err = {0};
+        assert_true(lum_scene_parse(THREADS_SCENE, "threads.scene", &scene, &err));
+        scene.options.shading = shadings[variant % 3];
+        scene.options.raster = variant < 3 ? LUM_RASTER_FIXED : LUM_RASTER_FLOAT;
+        lum_framebuffer one = {0};
+        lum_stats one_stats;
+        render_with_threads(&scene, 1, &one, &one_stats);
+        assert_true(one_stats.triangles_clipped > 0);     /* the near plane cut the plane */
+        if (variant == 0)
+            print_message("threads: %ld triangles rasterized, %ld clipped\n",
+                          one_stats.triangles_rasterized, one_stats.triangles_clipped);
+        assert_true(one_stats.triangles_rasterized > 2 * 4096); /* several pending buffers */
+        static const int counts[] = {2, 3, 5, 16};
+        for (size_t k = 0; k < sizeof counts / sizeof counts[0]; k++) {
+            lum_framebuffer many = {0};
+            lum_stats many_stats;
+            render_with_threads(&scene, counts[k], &many, &many_stats);
+            assert_memory_equal(one.rgba, many.rgba, (size_t)one.width * one.height * 4);
+            assert_memory_equal(one.depth, many.depth,
+                                (size_t)one.width * one.height * sizeof *one.depth);
+            assert_int_equal(one_stats.fragments_passed_depth, many_stats.fragments_passed_depth);
+            assert_int_equal(one_stats.triangles_rasterized, many_stats.triangles_rasterized);
+            lum_framebuffer_free(&many);
+        }
+        lum_framebuffer_free(&one);
+        lum_scene_free(&scene);
+    }
+}
+
 int main(void)
 {
     feenableexcept(FE_INVALID | FE_DIVBYZERO | FE_OVERFLOW);
@@ -387,6 +452,7 @@ int main(void)
         cmocka_unit_test(test_face_vs_vertex_normals_differ),
         cmocka_unit_test(test_color_material_from_obj_vertex_colors),
         cmocka_unit_test(test_obj_materials_render),
+        cmocka_unit_test(test_same_image_for_every_thread_count),
     };
     return cmocka_run_group_tests_name("render", tests, NULL, NULL);
 }

@@ -196,7 +196,16 @@ void lum_raster_triangle(lum_framebuffer *fb, const lum_setup_triangle *t, const
                          lum_depth_state depth, int triangle_id, const lum_raster_hooks *hooks,
                          lum_stats *stats);
 
+/* The part of lum_raster_triangle inside the screen tile [x0, x1] x [y0, y1] (inclusive,
+ * sides multiples of 8 or the viewport's edges), for the threaded draw: no hooks, and the
+ * triangle is not counted in stats->triangles_rasterized (the caller counts it once). */
+void lum_raster_triangle_in_tile(lum_framebuffer *fb, const lum_setup_triangle *t,
+                                 const lum_program *p, lum_depth_state depth, int x0, int y0,
+                                 int x1, int y1, lum_stats *stats);
+
 /* ---- one draw call (draw.c) ---- */
+typedef struct lum_thread_pool lum_thread_pool;
+
 typedef struct {
     const lum_vertex_in *vertices;
     int vertex_count;
@@ -210,6 +219,10 @@ typedef struct {
     lum_depth_state depth;
     const lum_raster_hooks *hooks; /* NULL, or observers (above) */
     bool measure_time;             /* fill the stats' per-stage seconds (costs a clock read per stage and triangle) */
+    /* Threads for the vertex stage and the screen tiles, or NULL for one. With hooks the
+     * draw runs on one thread (the observers see triangles in order). The image is the
+     * same for any number of threads. */
+    lum_thread_pool *pool;
 } lum_draw_call;
 
 /* Shade, clip, set up and rasterize every triangle of the call. False (err filled) only if
