@@ -67,17 +67,20 @@ void lum_light_batch_plan_init(lum_light_batch_plan *plan, const lum_light_model
  * lum_vec3_length; lanes outside their safe range (or not finite) are marked in `slow`
  * for the scalar functions, and computed here on a stand-in vector (1, 1, 1) so that no
  * square overflows and no division by zero traps. */
-static void normalize_lanes(int n, const float *restrict x, const float *restrict y,
-                            const float *restrict z, float *restrict ox,
-                            float *restrict oy, float *restrict oz, float *restrict length,
-                            int *restrict slow)
+static LUM_ALWAYS_INLINE void normalize_lanes(int n, const float *restrict x,
+                                              const float *restrict y, const float *restrict z,
+                                              float *restrict ox, float *restrict oy,
+                                              float *restrict oz, float *restrict length,
+                                              int *restrict slow)
 {
     for (int i = 0; i < n; i++) {
-        float ax = fabsf(x[i]), ay = fabsf(y[i]), az = fabsf(z[i]);
-        float s = ax > ay ? ax : ay;
-        s = s > az ? s : az;
+        const float xi = x[i], yi = y[i], zi = z[i];
+        float ax = fabsf(xi), ay = fabsf(yi), az = fabsf(zi);
+        float s = lum_select(ax > ay, ax, ay);
+        s = lum_select(s > az, s, az);
         bool safe = (s >= 0x1p-50f) & (s <= 0x1p50f); /* lum_vec3_plain_length_is_safe */
-        float vx = safe ? x[i] : 1.0f, vy = safe ? y[i] : 1.0f, vz = safe ? z[i] : 1.0f;
+        float vx = lum_select(safe, xi, 1.0f), vy = lum_select(safe, yi, 1.0f),
+              vz = lum_select(safe, zi, 1.0f);
         float len = sqrtf(vx * vx + vy * vy + vz * vz);
         float inv = 1.0f / len;
         ox[i] = vx * inv;
@@ -102,10 +105,10 @@ static void fix_slow_lanes(int n, const int *slow, const float *x, const float *
         }
 }
 
-static void normalize_batch(int n, const float *x, const float *y, const float *z, float *ox,
-                            float *oy, float *oz)
+static LUM_ALWAYS_INLINE void normalize_batch(int n, const float *x, const float *y,
+                                              const float *z, float *ox, float *oy, float *oz)
 {
-    int slow[LUM_LIGHT_BATCH];
+    int slow[LUM_LIGHT_BATCH] = {0}; /* written for i < n by normalize_lanes; zeroed for GCC */
     float length[LUM_LIGHT_BATCH];
     normalize_lanes(n, x, y, z, ox, oy, oz, length, slow);
     fix_slow_lanes(n, slow, x, y, z, ox, oy, oz);
@@ -130,9 +133,10 @@ typedef struct {
 
 /* L and the weight attenuation * spot of one point light at every fragment, as
  * lum_light_vector, lum_light_attenuation and lum_light_spot compute them. */
-static void point_light_lanes(const lum_light_batch_light *b, const lum_light *l, int n,
-                              const float *px, const float *py, const float *pz,
-                              batch_scratch *s)
+static LUM_ALWAYS_INLINE void point_light_lanes(const lum_light_batch_light *b,
+                                                const lum_light *l, int n, const float *px,
+                                                const float *py, const float *pz,
+                                                batch_scratch *s)
 {
     float tx[LUM_LIGHT_BATCH], ty[LUM_LIGHT_BATCH], tz[LUM_LIGHT_BATCH];
     float distance[LUM_LIGHT_BATCH];
@@ -162,7 +166,7 @@ static void point_light_lanes(const lum_light_batch_light *b, const lum_light *l
         for (int i = 0; i < n; i++) {
             double d = distance[i];
             double denom = kc + kl * d + kq * (d * d);
-            s->weight[i] = (float)(1.0 / (denom < lo ? lo : denom));
+            s->weight[i] = (float)(1.0 / lum_select_double(denom < lo, lo, denom));
         }
     }
     if (!b->spot)
@@ -173,14 +177,15 @@ static void point_light_lanes(const lum_light_batch_light *b, const lum_light *l
     const float cos_cutoff = l->spot_cos_cutoff, exponent = l->spot_exponent;
     for (int i = 0; i < n; i++) {
         float dot = -(s->lx[i] * d.x + s->ly[i] * d.y + s->lz[i] * d.z);
-        float spot = dot >= cos_cutoff ? lum_cosine_power(dot, exponent) : 0.0f;
+        float spot = lum_select(dot >= cos_cutoff, lum_cosine_power(dot, exponent), 0.0f);
         s->weight[i] *= spot;
     }
 }
 
 /* The specular cosine per fragment: N.H (Blinn) or R.V (Phong), as lum_specular_blinn and
  * lum_specular_phong compute them; the facing test zeroes it where N.L <= 0. */
-static void specular_cosines(const lum_light_model *lm, int n, batch_scratch *s)
+static LUM_ALWAYS_INLINE void specular_cosines(const lum_light_model *lm, int n,
+                                               batch_scratch *s)
 {
     if (lm->specular_model == LUM_SPECULAR_BLINN) {
         float hx[LUM_LIGHT_BATCH], hy[LUM_LIGHT_BATCH], hz[LUM_LIGHT_BATCH];
@@ -208,15 +213,15 @@ static void specular_cosines(const lum_light_model *lm, int n, batch_scratch *s)
  *   diffuse  += ((d_l d_m) max(N.L, 0)) weight            where lit
  *   specular += ((s_l s_m) f(N.L > 0 or no facing test) cos^shininess) weight   where lit
  * with lanes of weight 0 adding exactly 0 (lum_light_evaluate_terms skips them). */
-static void add_light(const lum_light_batch_plan *plan, const lum_light_batch_light *b, int n,
-                      batch_scratch *s)
+static LUM_ALWAYS_INLINE void add_light(const lum_light_batch_plan *plan,
+                                        const lum_light_batch_light *b, int n, batch_scratch *s)
 {
     const lum_light_model *lm = &plan->light_model;
     /* Branch-free, so the loops vectorize: a lane that adds nothing adds an exact 0 (a
      * finite term times a weight of 0), which leaves the +0-started sums unchanged. */
     for (int i = 0; i < n; i++) {
-        bool l_zero = s->lx[i] == 0.0f && s->ly[i] == 0.0f && s->lz[i] == 0.0f;
-        s->lit[i] = s->has_normal[i] != 0.0f && !l_zero ? s->weight[i] : 0.0f;
+        bool l_zero = (s->lx[i] == 0.0f) & (s->ly[i] == 0.0f) & (s->lz[i] == 0.0f);
+        s->lit[i] = lum_select((s->has_normal[i] != 0.0f) & !l_zero, s->weight[i], 0.0f);
         s->ndl[i] = s->nx[i] * s->lx[i] + s->ny[i] * s->ly[i] + s->nz[i] * s->lz[i];
     }
     if (b->has_ambient)
@@ -227,7 +232,7 @@ static void add_light(const lum_light_batch_plan *plan, const lum_light_batch_li
         }
     if (b->has_diffuse)
         for (int i = 0; i < n; i++) {
-            float f = s->ndl[i] > 0.0f ? s->ndl[i] : 0.0f; /* fmaxf(ndl, 0); ndl is not NaN */
+            float f = lum_select(s->ndl[i] > 0.0f, s->ndl[i], 0.0f); /* fmaxf(ndl, 0), ndl not NaN */
             s->dr[i] += (b->diffuse.x * f) * s->lit[i];
             s->dg[i] += (b->diffuse.y * f) * s->lit[i];
             s->db[i] += (b->diffuse.z * f) * s->lit[i];
@@ -237,11 +242,12 @@ static void add_light(const lum_light_batch_plan *plan, const lum_light_batch_li
     specular_cosines(lm, n, s);
     float factor[LUM_LIGHT_BATCH];
     const float shininess = plan->material.shininess;
+    const float *restrict cosine = s->cosine;
     for (int i = 0; i < n; i++)
-        factor[i] = lum_cosine_power(s->cosine[i], shininess);
+        factor[i] = lum_cosine_power(cosine[i], shininess);
     if (lm->specular_facing)
         for (int i = 0; i < n; i++)
-            factor[i] = s->ndl[i] > 0.0f ? factor[i] : 0.0f;
+            factor[i] = lum_select(s->ndl[i] > 0.0f, factor[i], 0.0f);
     for (int i = 0; i < n; i++) {
         s->sr[i] += (b->specular.x * factor[i]) * s->lit[i];
         s->sg[i] += (b->specular.y * factor[i]) * s->lit[i];
@@ -249,6 +255,12 @@ static void add_light(const lum_light_batch_plan *plan, const lum_light_batch_li
     }
 }
 
+/* Built twice, for AVX2 (8 lanes) and for the baseline (SSE2, 4 lanes), the one the CPU
+ * runs chosen when the program starts (GCC's function multi-versioning). Both do the same
+ * IEEE operations in the same order (no FMA: -ffp-contract=off), so the same bits. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+__attribute__((target_clones("avx2", "default")))
+#endif
 void lum_light_evaluate_batch(const lum_light_batch_plan *plan, int n, const float *px,
                               const float *py, const float *pz, const float *nx_in,
                               const float *ny_in, const float *nz_in, float *r, float *g,
@@ -258,7 +270,8 @@ void lum_light_evaluate_batch(const lum_light_batch_plan *plan, int n, const flo
     const lum_light_model *lm = &plan->light_model;
     normalize_batch(n, nx_in, ny_in, nz_in, s.nx, s.ny, s.nz);
     for (int i = 0; i < n; i++)
-        s.has_normal[i] = s.nx[i] == 0.0f && s.ny[i] == 0.0f && s.nz[i] == 0.0f ? 0.0f : 1.0f;
+        s.has_normal[i] =
+            lum_select((s.nx[i] == 0.0f) & (s.ny[i] == 0.0f) & (s.nz[i] == 0.0f), 0.0f, 1.0f);
     if (lm->local_viewer) {
         float mx[LUM_LIGHT_BATCH], my[LUM_LIGHT_BATCH], mz[LUM_LIGHT_BATCH];
         for (int i = 0; i < n; i++) {

@@ -61,7 +61,8 @@ static void on_block(void *ctx, const lum_setup_triangle *t, const lum_program *
     p->clipped = t->clipped;
     for (int k = 0; k < 3; k++)
         memcpy(p->piece_varyings[k], t->varyings[k], sizeof p->piece_varyings[k]);
-    p->depth = p->lambda[0] * t->z[0] + p->lambda[1] * t->z[1] + p->lambda[2] * t->z[2];
+    p->depth = lum_depth_sum(p->lambda[0] * t->z[0], p->lambda[1] * t->z[1],
+                             p->lambda[2] * t->z[2]);
     p->varying_count = prog->varying_count;
     lum_raster_interpolate(t, prog, p->lambda, p->varyings);
     p->uniforms = *(const lum_lighting_uniforms *)prog->uniforms;

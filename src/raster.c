@@ -228,29 +228,47 @@ static void store_batch(lum_framebuffer *fb, const lum_fragment_batch *b, const 
         memcpy(&fb->rgba[((size_t)b->y[i] * fb->width + b->x[i]) * 4], q[i], 4);
 }
 
-/* Depth-test the covered pixels of one block, then shade the survivors as one batch. */
-static block_mask shade_block(lum_framebuffer *fb, const lum_setup_triangle *t,
-                              const lum_program *p, lum_depth_state depth, int bx, int by,
-                              block_mask covered, lum_stats *stats)
+/* The fragments of one triangle that passed the depth test and wait to be shaded: filled
+ * across blocks, so that a batch holds up to LUM_FRAGMENT_BATCH fragments even where a
+ * small triangle covers a few pixels of each of several blocks (the batch loops pay their
+ * set-up once per batch). Fragments of one triangle never overlap, so shading them later
+ * changes nothing. */
+typedef struct {
+    lum_fragment_batch batch;
+    batch_weights weights;
+} pending_fragments;
+
+static void shade_pending(lum_framebuffer *fb, const lum_setup_triangle *t, const lum_program *p,
+                          pending_fragments *f)
+{
+    if (f->batch.count == 0)
+        return;
+    interpolate_varyings(t, p, &f->batch, &f->weights);
+    lum_vec4 color[LUM_FRAGMENT_BATCH];
+    p->fragment(p->uniforms, &f->batch, color);
+    store_batch(fb, &f->batch, color);
+    f->batch.count = 0;
+}
+
+/* Depth-test the covered pixels of one block and queue the survivors for shading. */
+static block_mask depth_test_block(lum_framebuffer *fb, const lum_setup_triangle *t,
+                                   const lum_program *p, lum_depth_state depth, int bx, int by,
+                                   block_mask covered, pending_fragments *f, lum_stats *stats)
 {
     block_edges be;
     if (t->mode == LUM_RASTER_FIXED)
         block_edges_init(t, bx, by, &be);
 
     block_mask passed = 0;
-    lum_fragment_batch batch;
-    batch_weights bw;
-    int n = 0;
-    batch.front_facing = t->front_facing;
+    lum_fragment_batch *b = &f->batch;
     const float z0 = t->z[0], z1 = t->z[1], z2 = t->z[2];
     for (block_mask m = covered; m; m &= m - 1) {
         int bit = __builtin_ctzll(m);
         int x = bx + bit % BLOCK, y = by + bit / BLOCK;
         float l[3];
         pixel_weights(t, &be, bx, by, bit, l);
-        const float l0 = l[0], l1 = l[1], l2 = l[2];
         /* Depth is linear in screen space: z = sum lambda_k z_k (GL 2.1 section 3.5.1). */
-        float z = l0 * z0 + l1 * z1 + l2 * z2;
+        float z = lum_depth_sum(l[0] * z0, l[1] * z1, l[2] * z2);
         z = z < 0.0f ? 0.0f : z < DEPTH_MAX ? z : DEPTH_MAX;
         float *stored = &fb->depth[(size_t)y * fb->width + x];
         if (depth.depth_test && !(z < *stored))
@@ -258,22 +276,17 @@ static block_mask shade_block(lum_framebuffer *fb, const lum_setup_triangle *t,
         if (depth.depth_write)
             *stored = z;
         passed |= (block_mask)1 << bit;
-        batch.x[n] = x;
-        batch.y[n] = y;
-        batch.depth[n] = z;
-        bw.lambda[0][n] = l0;
-        bw.lambda[1][n] = l1;
-        bw.lambda[2][n] = l2;
-        n++;
+        if (b->count == LUM_FRAGMENT_BATCH)
+            shade_pending(fb, t, p, f);
+        int n = b->count++;
+        b->x[n] = x;
+        b->y[n] = y;
+        b->depth[n] = z;
+        f->weights.lambda[0][n] = l[0];
+        f->weights.lambda[1][n] = l[1];
+        f->weights.lambda[2][n] = l[2];
+        stats->fragments_passed_depth++;
     }
-    batch.count = n;
-    stats->fragments_passed_depth += n;
-    if (n == 0)
-        return 0;
-    interpolate_varyings(t, p, &batch, &bw);
-    lum_vec4 color[LUM_FRAGMENT_BATCH];
-    p->fragment(p->uniforms, &batch, color);
-    store_batch(fb, &batch, color);
     return passed;
 }
 
@@ -287,6 +300,9 @@ static void raster_blocks(lum_framebuffer *fb, const lum_setup_triangle *t, cons
     int min_x = t->min_x > x0 ? t->min_x : x0, max_x = t->max_x < x1 ? t->max_x : x1;
     int min_y = t->min_y > y0 ? t->min_y : y0, max_y = t->max_y < y1 ? t->max_y : y1;
     int bx0 = min_x & ~(BLOCK - 1), by0 = min_y & ~(BLOCK - 1);
+    pending_fragments f;
+    f.batch.count = 0;
+    f.batch.front_facing = t->front_facing;
     for (int by = by0; by <= max_y; by += BLOCK)
         for (int bx = bx0; bx <= max_x; bx += BLOCK) {
             stats->blocks_visited++;
@@ -295,10 +311,13 @@ static void raster_blocks(lum_framebuffer *fb, const lum_setup_triangle *t, cons
             if (!m)
                 continue;
             stats->fragments_covered += __builtin_popcountll(m);
-            block_mask passed = shade_block(fb, t, p, depth, bx, by, m, stats);
-            if (hooks && hooks->block)
+            block_mask passed = depth_test_block(fb, t, p, depth, bx, by, m, &f, stats);
+            if (hooks && hooks->block) { /* an observer sees the block finished */
+                shade_pending(fb, t, p, &f);
                 hooks->block(hooks->ctx, t, p, triangle_id, bx, by, m, passed);
+            }
         }
+    shade_pending(fb, t, p, &f);
 }
 
 void lum_raster_triangle(lum_framebuffer *fb, const lum_setup_triangle *t, const lum_program *p,

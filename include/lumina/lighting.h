@@ -134,7 +134,7 @@ lum_vec3 lum_light_terms_sum(const lum_light_terms *t);
  * (tests/test_lighting.c measures it), far below a 1/255 step. Exact where the equation needs
  * exactness: x^0 = 1 (also 0^0, GL's rule), x^1 = x, 1^s = 1, 0^s = 0 for s > 0; results
  * below 2^-126 (x below 2^-126, or s log2 x < -126) are 0: an underflow, never a denormal. */
-static inline float lum_pow_unit(float x, float s)
+static LUM_ALWAYS_INLINE float lum_pow_unit(float x, float s)
 {
     uint32_t bits;
     memcpy(&bits, &x, sizeof bits);
@@ -143,16 +143,16 @@ static inline float lum_pow_unit(float x, float s)
     float m;
     memcpy(&m, &mantissa, sizeof m);
     bool high = m > 1.41421356f;
-    m = high ? 0.5f * m : m;
-    e = high ? e + 1 : e;
+    m = lum_select(high, 0.5f * m, m);
+    e += high;
     float t = (m - 1.0f) / (m + 1.0f), t2 = t * t;
     float series = t + t * (t2 * (1.0f / 3 + t2 * (1.0f / 5 + t2 * (1.0f / 7 + t2 * (1.0f / 9)))));
     float log2_x = (float)e + 2.88539008f * series; /* 2 / ln 2 */
     /* s above 2^100 gives the same 0 (or 1 at x = 1) as s = 2^100, and keeps s log2 x
      * finite: |log2 x| <= 150. */
-    float y = (s < 0x1p100f ? s : 0x1p100f) * log2_x;
-    bool underflow = y < -126.0f || x < 0x1p-126f;
-    y = y < -126.0f ? -126.0f : y;
+    float y = lum_select(s < 0x1p100f, s, 0x1p100f) * log2_x;
+    bool underflow = (y < -126.0f) | (x < 0x1p-126f);
+    y = lum_select(y < -126.0f, -126.0f, y);
     int k = (int)y;
     float f = (y - (float)k) * 0.693147181f; /* ln 2 */
     float p = 1.0f + f * (1.0f + f * (0.5f + f * (1.0f / 6 + f * (1.0f / 24 + f * (1.0f / 120 +
@@ -161,17 +161,17 @@ static inline float lum_pow_unit(float x, float s)
     float scale;
     memcpy(&scale, &scale_bits, sizeof scale);
     float r = p * scale;
-    r = underflow ? 0.0f : r;
-    r = s == 1.0f ? x : r;
-    return s == 0.0f ? 1.0f : r;
+    r = lum_select(underflow, 0.0f, r);
+    r = lum_select(s == 1.0f, x, r);
+    return lum_select(s == 0.0f, 1.0f, r);
 }
 
 /* x^s for the cosine x of two unit vectors, x clamped to [0, 1] first (a NaN to 0), with
  * GL's 0^0 = 1. Clamping matters: a cosine that rounding pushed one ulp above 1 would
  * otherwise overflow for a huge exponent. */
-static inline float lum_cosine_power(float x, float s)
+static LUM_ALWAYS_INLINE float lum_cosine_power(float x, float s)
 {
-    float c = x > 0.0f ? (x < 1.0f ? x : 1.0f) : 0.0f;
+    float c = lum_select(x > 0.0f, lum_select(x < 1.0f, x, 1.0f), 0.0f);
     return lum_pow_unit(c, s);
 }
 

@@ -11,6 +11,8 @@
 #define LUMINA_MATH_H
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 #include <stdbool.h>
 
 typedef struct { float x, y, z; } lum_vec3;
@@ -34,6 +36,40 @@ static inline lum_vec3 lum_vec3_cross(lum_vec3 a, lum_vec3 b)
 }
 static inline lum_vec3 lum_vec4_xyz(lum_vec4 v) { return (lum_vec3){v.x, v.y, v.z}; }
 static inline bool lum_vec3_is_finite(lum_vec3 v) { return isfinite(v.x) && isfinite(v.y) && isfinite(v.z); }
+
+/* For the small functions the batch loops call: a loop vectorizes only if every call in it
+ * is inlined, and GCC stops inlining a function used in several loops once it looks large. */
+#if defined(__GNUC__)
+#define LUM_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define LUM_ALWAYS_INLINE inline
+#endif
+
+/* c ? a : b by bit masks. The batch loops (lighting_batch.c) use it instead of ?: where a
+ * float operation follows: GCC turns `v = c ? x : 1; v * v` into `c ? x * x : 1`, and under
+ * the default -ftrapping-math it will then not vectorize the loop (x * x might trap where
+ * the branch would not have run it). With masks there is no branch to speculate into. */
+static LUM_ALWAYS_INLINE float lum_select(bool c, float a, float b)
+{
+    uint32_t m = -(uint32_t)c, ua, ub;
+    memcpy(&ua, &a, sizeof ua);
+    memcpy(&ub, &b, sizeof ub);
+    uint32_t r = (ua & m) | (ub & ~m);
+    float f;
+    memcpy(&f, &r, sizeof f);
+    return f;
+}
+
+static LUM_ALWAYS_INLINE double lum_select_double(bool c, double a, double b)
+{
+    uint64_t m = -(uint64_t)c, ua, ub;
+    memcpy(&ua, &a, sizeof ua);
+    memcpy(&ub, &b, sizeof ub);
+    uint64_t r = (ua & m) | (ub & ~m);
+    double f;
+    memcpy(&f, &r, sizeof f);
+    return f;
+}
 
 /* The largest component magnitude, with plain comparisons (as the batch loops use), so
  * NaN components may be skipped: callers check finiteness separately. */

@@ -102,8 +102,9 @@ lum_clip_planes lum_clip_planes_for_viewport(int width, int height, bool finite_
 /* Clip the triangle against z >= 0 (near), z <= w (far, if enabled), the guard band and
  * w > 0. Writes the convex polygon (in the triangle's winding) to out and returns its vertex
  * count, 0 if nothing is left; *clipped tells whether any plane cut the triangle. Vertices
- * inside all planes are copied bit-exactly; a new vertex on edge AB is computed from the inside endpoint towards
- * the outside one, so clipping AB and BA gives identical bits (no cracks between
+ * inside all planes are copied bit-exactly; a new vertex on edge AB is computed from one
+ * fixed endpoint of the edge (the inside one; for the w > 0 plane the outside one, which
+ * lies near w = 0), so clipping AB and BA gives identical bits (no cracks between
  * neighbours). Varyings are interpolated in clip space, which is perspective-correct. */
 int lum_clip_triangle(const lum_clip_vertex *const in[3], const lum_clip_planes *planes,
                       int varying_count, lum_clip_vertex out[LUM_CLIP_MAX_VERTICES],
@@ -165,6 +166,25 @@ typedef struct {
     bool depth_test; /* LESS; false: every covered fragment passes */
     bool depth_write;
 } lum_depth_state;
+
+/* a + b + c with the largest term added last: float addition is commutative, so the sum
+ * depends only on the three values, not on which vertex is which, and a triangle's depth
+ * does not change when its vertices are listed in another order (tests/test_hard_raster.c).
+ * The depth of a fragment is lum_depth_sum(lambda_0 z_0, lambda_1 z_1, lambda_2 z_2). */
+static inline float lum_depth_sum(float a, float b, float c)
+{
+    if (a > c) {
+        float s = a;
+        a = c;
+        c = s;
+    }
+    if (b > c) {
+        float s = b;
+        b = c;
+        c = s;
+    }
+    return (a + b) + c;
+}
 
 /* Screen-space barycentric weights of pixel (x, y) in t: lambda_k = E_k(p) / E_k(v_k). */
 void lum_raster_barycentrics(const lum_setup_triangle *t, int x, int y, float lambda[3]);
