@@ -52,19 +52,34 @@ static bool plane_enabled(int plane, const lum_clip_planes *cp)
 /* The point where the edge from `inside` to `outside` crosses the plane:
  *   t = d_in / (d_in - d_out),  v = inside + t (outside - inside).
  * Always called with the inside vertex first, so both triangles sharing an edge compute
- * the same bits. */
-static lum_clip_vertex intersect(const lum_clip_vertex *inside, double d_in,
+ * the same bits.
+ *
+ * The w plane (w = 1e-30) is the exception that interpolates from the outside vertex,
+ *   s = d_out / (d_out - d_in),  v = outside + s (inside - outside)
+ * (still one fixed endpoint per edge, so still the same bits from either triangle), and
+ * clamps the new w to the plane. Found by tests/test_hard_clip.c (a vertex exactly at w = 0):
+ * from the inside vertex, t = (w_in - 1e-30) / w_in rounds to exactly 1 in double for any
+ * w_in above about 1e-14, so the "new" vertex was the outside vertex itself, w = 0 (or
+ * below), which setup then divided by: inf or NaN, and for a vertex at the eye (0, 0, 0, 0)
+ * one that no guard plane removes. From the outside end, s is tiny but exact to double
+ * precision, and w lands on 1e-30 (the clamp guards the last rounding to float). */
+static lum_clip_vertex intersect(int plane, const lum_clip_vertex *inside, double d_in,
                                  const lum_clip_vertex *outside, double d_out, int varying_count)
 {
-    double t = d_in / (d_in - d_out);
+    bool from_outside = plane == PLANE_W;
+    const lum_clip_vertex *base = from_outside ? outside : inside;
+    const lum_clip_vertex *other = from_outside ? inside : outside;
+    double t = from_outside ? d_out / (d_out - d_in) : d_in / (d_in - d_out);
     lum_clip_vertex r;
-    const float *a = &inside->position.x, *b = &outside->position.x;
+    const float *a = &base->position.x, *b = &other->position.x;
     float *o = &r.position.x;
     for (int k = 0; k < 4; k++)
         o[k] = (float)(a[k] + t * ((double)b[k] - a[k]));
+    if (from_outside && !(r.position.w >= LUM_CLIP_W_MIN))
+        r.position.w = LUM_CLIP_W_MIN;
     for (int k = 0; k < varying_count; k++)
-        r.varyings[k] = (float)(inside->varyings[k] +
-                                t * ((double)outside->varyings[k] - inside->varyings[k]));
+        r.varyings[k] = (float)(base->varyings[k] +
+                                t * ((double)other->varyings[k] - base->varyings[k]));
     for (int k = varying_count; k < LUM_MAX_VARYINGS; k++)
         r.varyings[k] = 0.0f;
     return r;
@@ -83,9 +98,9 @@ static int clip_polygon_to_plane(int plane, const lum_clip_planes *cp, const lum
         if (cur_in && next_in) {
             out[m++] = *next;
         } else if (cur_in) {
-            out[m++] = intersect(cur, d_cur, next, d_next, varying_count);
+            out[m++] = intersect(plane, cur, d_cur, next, d_next, varying_count);
         } else if (next_in) {
-            out[m++] = intersect(next, d_next, cur, d_cur, varying_count);
+            out[m++] = intersect(plane, next, d_next, cur, d_cur, varying_count);
             out[m++] = *next;
         }
     }
