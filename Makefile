@@ -89,6 +89,13 @@ $(BUILD)/tests/%.o: tests/%.c Makefile | $(DEPS_STAMP)
 $(BUILD)/tests/test_%: $(BUILD)/tests/test_%.o $(TEST_SUPPORT_OBJ) $(LIB_OBJ)
 	$(CC) $(LDFLAGS) -o $@ $^ $(CMOCKA_LIBS) $(PNG_LIBS) $(LDLIBS)
 
+# test_alloc_fail runs lumina-failalloc: the command linked with tests/alloc_hook.c, whose
+# wrappers (this binary only) fail the Nth allocation (docs/robustness.md).
+ALLOC_WRAP := -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free,--wrap=strdup
+$(BUILD)/tests/lumina-failalloc: $(BUILD)/tests/alloc_hook.o $(LIB_OBJ) $(BUILD)/src/cli.o
+	$(CC) $(LDFLAGS) $(ALLOC_WRAP) -o $@ $^ $(PNG_LIBS) $(LDLIBS)
+$(BUILD)/tests/test_alloc_fail: | $(BUILD)/tests/lumina-failalloc
+
 # Every suite runs (a failure does not stop the others); the script ends with cmocka's
 # summary of the last suite and a total line, and fails if any suite failed.
 # The command-line suite runs the binary, so the binary is built first.
@@ -104,6 +111,93 @@ run: lumina
 # Contact sheets of the comparison sets (needs ImageMagick's montage).
 gallery: lumina
 	@scripts/gallery.sh
+
+# libFuzzer harnesses (tests/fuzz/) built with clang, ASan and UBSan; `make fuzz` runs each
+# for FUZZ_SECONDS, one after the other (docs/robustness.md).
+FUZZ_CC      ?= clang
+FUZZ_SECONDS ?= 60
+FUZZ_CFLAGS  ?= -g -O1
+FUZZ_BIN     := $(patsubst tests/fuzz/%.c,$(BUILD)/fuzz/%,$(wildcard tests/fuzz/fuzz_*.c))
+
+$(BUILD)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c $(LIB_SRC) $(wildcard include/lumina/*.h) Makefile | $(DEPS_STAMP)
+	@mkdir -p $(dir $@)
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -std=c11 -Iinclude -ffp-contract=off \
+	  -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all $(PNG_CFLAGS) \
+	  -o $@ $< $(LIB_SRC) $(PNG_LIBS) $(LDLIBS)
+
+.PHONY: fuzz
+fuzz: $(FUZZ_BIN)
+	@scripts/fuzz.sh $(FUZZ_SECONDS) $(BUILD)/fuzz $(notdir $(FUZZ_BIN))
+
+# make check-format: every C file as clang-format (with .clang-format) would write it.
+# make lint: cppcheck on src/, any finding fails. Policy: the warning, style, performance and
+# portability checks, all of them; only missingIncludeSystem is off (cppcheck does not need
+# the system headers). A false positive is silenced where it occurs, with an inline
+# "cppcheck-suppress ID" comment and a comment saying why, never with a global switch.
+CLANG_FORMAT ?= clang-format
+CPPCHECK     ?= cppcheck
+FORMAT_FILES  = $(wildcard src/*.c include/lumina/*.h tests/*.c tests/*/*.c tests/*/*.h)
+.PHONY: check-format lint
+check-format:
+	@$(CLANG_FORMAT) --dry-run --Werror $(FORMAT_FILES) && echo "check-format: clean"
+lint:
+	@$(CPPCHECK) --std=c11 --enable=warning,style,performance,portability --inline-suppr \
+	  --suppress=missingIncludeSystem --error-exitcode=1 --quiet -Iinclude \
+	  --template='{file}:{line}: {severity} ({id}): {message}' src/ && echo "lint: clean"
+
+# make bench: speed against error (issue 4, docs/accuracy.md), a benchmark, never a test:
+# neither `make` nor `make test` builds or runs it. Builds lumina-bench (tools/bench/), gets
+# the bunny (glmark2-data) and gnuplot (the plot) through the install script when it can
+# (without them the bunny, or the plot, is skipped with a message), times every configuration
+# of scenes/bench/ on one thread against the reference renderer, and writes out/bench.csv,
+# out/speed_vs_error.png and the generated part of docs/accuracy.md (with docs/bench.csv and
+# docs/images/speed_vs_error.png). BENCH_FLAGS: more options (lumina-bench --help).
+BENCH_FLAGS ?=
+$(BUILD)/tools/bench/%.o: tools/bench/%.c Makefile | $(DEPS_STAMP)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -c -o $@ $<
+
+$(BUILD)/lumina-bench: $(BUILD)/tools/bench/bench.o $(LIB_OBJ)
+	$(CC) $(LDFLAGS) -o $@ $^ $(PNG_LIBS) $(LDLIBS)
+
+.PHONY: bench
+bench: $(BUILD)/lumina-bench
+	@{ scripts/install-deps.sh glmark2-data && scripts/link-bunny.sh; } || \
+	  echo "lumina: bench: no bunny model, the bunny scene is skipped" >&2
+	@command -v gnuplot >/dev/null 2>&1 || scripts/install-deps.sh gnuplot-nox || \
+	  echo "lumina: bench: gnuplot could not be installed, no plot" >&2
+	@mkdir -p out/bench && rm -f out/speed_vs_error.png
+	$(BUILD)/lumina-bench --csv out/bench.csv $(BENCH_FLAGS)
+	@scripts/bench-plot.sh out/bench.csv out/speed_vs_error.png
+	@CC="$(CC)" scripts/bench-report.sh $(BUILD)/lumina-bench out/bench.csv \
+	  out/speed_vs_error.png docs/accuracy.md
+-include $(BUILD)/tools/bench/bench.d
+
+# make bench-peers: lumina against Mesa's llvmpipe and softpipe on the same frames (issue 6,
+# docs/performance.md), a benchmark, never a test: `make`, `make test` and `make lumina`
+# never build glref. Installs Mesa's EGL and GL (and the bunny, glmark2-data) through the
+# install script on demand, then builds glref (tools/glref/: the scene through OpenGL,
+# headless, on lumina's own parser, meshes and matrices) and lumina in a second make, so
+# pkg-config sees the new packages, and runs scripts/bench-peers.sh (out/peers.csv and
+# the table in docs/performance.md).
+GLREF_OBJ := $(patsubst tools/glref/%.c,$(BUILD)/tools/glref/%.o,$(wildcard tools/glref/*.c))
+GL_CFLAGS = $(shell $(PKG_CONFIG) --cflags egl gl 2>/dev/null)
+GL_LIBS   = $(shell $(PKG_CONFIG) --libs egl gl 2>/dev/null || echo -lEGL -lGL)
+
+$(BUILD)/tools/glref/%.o: tools/glref/%.c tools/glref/glref.h Makefile | $(DEPS_STAMP)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) $(PNG_CFLAGS) $(GL_CFLAGS) -c -o $@ $<
+
+$(BUILD)/glref: $(GLREF_OBJ) $(LIB_OBJ)
+	$(CC) $(LDFLAGS) -o $@ $^ $(PNG_LIBS) $(GL_LIBS) $(LDLIBS)
+
+.PHONY: bench-peers
+bench-peers: | $(DEPS_STAMP)
+	@scripts/install-deps.sh libegl-dev libgl-dev libgl1-mesa-dri glmark2-data
+	@$(MAKE) --no-print-directory $(BUILD)/lumina $(BUILD)/glref
+	@scripts/link-bunny.sh
+	@LUMINA=$(BUILD)/lumina GLREF=$(BUILD)/glref scripts/bench-peers.sh
+-include $(GLREF_OBJ:.o=.d)
 
 clean:
 	rm -rf build lumina

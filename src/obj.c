@@ -20,8 +20,8 @@
  *   - Every other statement (o, g, s, l, p, vp, cstype, ...) is ignored. A '#' that starts
  *     a token starts a comment. A UTF-8 byte order mark is skipped. Columns count bytes.
  *   - Numbers are read with strtod, which must consume the whole token, in the C locale
- *     (the caller must not change LC_NUMERIC); nan, inf and values outside float's range
- *     are errors. Backslash line continuation is not supported.
+ *     (the caller must not change LC_NUMERIC); nan, inf, hexadecimal (0x...) and values
+ *     outside float's range are errors. Backslash line continuation is not supported.
  *   - Limits, checked before anything grows: a line of at most OBJ_LINE_MAX bytes, a file
  *     of at most OBJ_FILE_MAX bytes, no NUL byte, LUM_MAX_MESH_VERTICES positions, normals
  *     and mesh vertices, LUM_MAX_MESH_TRIANGLES triangles, OBJ_MAX_MATERIALS materials.
@@ -52,9 +52,9 @@
 /* ---- reading lines ---- */
 
 typedef struct {
-    FILE *fp;
+    FILE *fp;         /* NULL when reading from memory */
     const char *path; /* as messages name it */
-    char *chunk;
+    char *chunk;      /* from memory: the caller's text, not owned */
     size_t chunk_pos, chunk_len;
     char *line; /* OBJ_LINE_MAX + 2 bytes: the current line, its '\r', a NUL */
     size_t line_len;
@@ -64,9 +64,10 @@ typedef struct {
 
 static void reader_close(reader *r)
 {
-    if (r->fp)
+    if (r->fp) {
         fclose(r->fp);
-    free(r->chunk);
+        free(r->chunk);
+    }
     free(r->line);
     memset(r, 0, sizeof *r);
 }
@@ -99,6 +100,25 @@ static bool reader_init(reader *r, FILE *fp, const char *path, lum_error *err)
     return true;
 }
 
+/* Read `length` bytes of text from memory (borrowed, not copied; no NUL needed at the end).
+ * The text is the one chunk, so lines and limits behave as for a file of those bytes. */
+static bool reader_init_memory(reader *r, const char *text, size_t length, const char *path,
+                               lum_error *err)
+{
+    memset(r, 0, sizeof *r);
+    r->path = path;
+    if (length > (size_t)OBJ_FILE_MAX)
+        return lum_fail(err, LUM_EXIT_BAD_INPUT, path, 0, 0,
+                        "file is larger than 1 GiB (%zu bytes)", length);
+    r->chunk = (char *)text; /* only read: memchr and memcpy */
+    r->chunk_len = length;
+    r->bytes = (long long)length;
+    r->line = malloc(OBJ_LINE_MAX + 2);
+    if (!r->line)
+        return lum_fail_oom(err, path);
+    return true;
+}
+
 static int line_too_long(const reader *r, lum_error *err)
 {
     lum_fail(err, LUM_EXIT_BAD_INPUT, r->path, r->line_no, OBJ_LINE_MAX + 1,
@@ -115,9 +135,9 @@ static int reader_next(reader *r, lum_error *err)
     r->line_no++;
     for (;;) {
         if (r->chunk_pos == r->chunk_len) {
-            size_t got = fread(r->chunk, 1, OBJ_CHUNK, r->fp);
+            size_t got = r->fp ? fread(r->chunk, 1, OBJ_CHUNK, r->fp) : 0;
             if (got == 0) {
-                if (ferror(r->fp)) {
+                if (r->fp && ferror(r->fp)) {
                     lum_fail(err, LUM_EXIT_BAD_INPUT, r->path, r->line_no, 0, "read error: %s",
                              strerror(errno));
                     return -1;
@@ -214,7 +234,7 @@ static quoted quote(const char *s)
 {
     quoted q;
     size_t n = 0;
-    for (; s[n] != '\0' && n < 32; n++) {
+    for (; n < 32 && s[n] != '\0'; n++) {
         const unsigned char ch = (unsigned char)s[n];
         q.text[n] = (ch < 0x20 || ch == 0x7f) ? '?' : (char)ch;
     }
@@ -243,6 +263,10 @@ static bool fail_at(lum_error *err, const reader *r, int column, const char *fmt
 /* A float: strtod must consume the whole token, and the value must be finite as a float. */
 static bool parse_float(const reader *r, const token *t, float *out, lum_error *err)
 {
+    const char *digits = t->text + (t->text[0] == '+' || t->text[0] == '-');
+    if (digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X')) /* strtod reads hex */
+        return fail_at(err, r, t->column, "malformed number '%s' (hexadecimal is not accepted)",
+                       quote(t->text).text);
     char *end;
     errno = 0;
     const double d = strtod(t->text, &end);
@@ -894,6 +918,12 @@ static bool parse_mtllib(obj_state *s, const reader *r, cursor *c, const token *
             return fail_at(err, r, t.column, "cannot open material library '%s': %s",
                            quote(stored).text, strerror(e));
         }
+        struct stat st; /* named here, at the mtllib, rather than by the library's reader */
+        if (fstat(fileno(fp), &st) == 0 && S_ISDIR(st.st_mode)) {
+            fclose(fp);
+            return fail_at(err, r, t.column, "material library '%s' is a directory",
+                           quote(stored).text);
+        }
         if (!load_mtl(s, fp, stored, err))
             return false;
     }
@@ -949,6 +979,17 @@ static bool parse_obj_line(obj_state *s, reader *r, lum_error *err)
     return true; /* o, g, s, l, p, vp, cstype, ... */
 }
 
+/* Every line of the OBJ that r reads (closed here). */
+static bool parse_obj_lines(obj_state *s, reader *r, lum_error *err)
+{
+    int rc;
+    bool ok = true;
+    while (ok && (rc = reader_next(r, err)) > 0)
+        ok = parse_obj_line(s, r, err);
+    reader_close(r);
+    return ok && rc == 0;
+}
+
 static bool parse_obj_file(obj_state *s, lum_error *err)
 {
     FILE *fp = fopen(s->path, "rb");
@@ -956,14 +997,7 @@ static bool parse_obj_file(obj_state *s, lum_error *err)
         return lum_fail(err, LUM_EXIT_BAD_INPUT, s->path, 0, 0, "cannot open: %s",
                         strerror(errno));
     reader r;
-    if (!reader_init(&r, fp, s->path, err))
-        return false;
-    int rc;
-    bool ok = true;
-    while (ok && (rc = reader_next(&r, err)) > 0)
-        ok = parse_obj_line(s, &r, err);
-    reader_close(&r);
-    return ok && rc == 0;
+    return reader_init(&r, fp, s->path, err) && parse_obj_lines(s, &r, err);
 }
 
 /* Some face lacked a normal: weld by position alone. Vertex v (a (position, normal) pair)
@@ -1030,8 +1064,9 @@ static bool build_mesh(obj_state *s, lum_mesh *out, lum_error *err)
     return true;
 }
 
-bool lum_obj_load(const char *path, lum_mesh *out, lum_named_material **materials,
-                  int *material_count, lum_error *err)
+/* lum_obj_load and lum_obj_parse: from the file `path`, or from text[0..length) if text. */
+static bool obj_load(const char *path, const char *text, size_t length, lum_mesh *out,
+                     lum_named_material **materials, int *material_count, lum_error *err)
 {
     memset(out, 0, sizeof *out);
     if (materials)
@@ -1044,7 +1079,11 @@ bool lum_obj_load(const char *path, lum_mesh *out, lum_named_material **material
     s.path = path;
     s.all_normals = true;
     s.current_material = -1;
-    const bool ok = parse_obj_file(&s, err) && build_mesh(&s, out, err);
+    reader r;
+    const bool parsed = text ? reader_init_memory(&r, text, length, path, err) &&
+                                   parse_obj_lines(&s, &r, err)
+                             : parse_obj_file(&s, err);
+    const bool ok = parsed && build_mesh(&s, out, err);
     if (ok) {
         if (material_count)
             *material_count = s.material_count;
@@ -1055,4 +1094,18 @@ bool lum_obj_load(const char *path, lum_mesh *out, lum_named_material **material
     }
     state_free(&s);
     return ok;
+}
+
+bool lum_obj_load(const char *path, lum_mesh *out, lum_named_material **materials,
+                  int *material_count, lum_error *err)
+{
+    return obj_load(path, NULL, 0, out, materials, material_count, err);
+}
+
+bool lum_obj_parse(const char *text, size_t length, const char *name, lum_mesh *out,
+                   lum_named_material **materials, int *material_count, lum_error *err)
+{
+    if (!text)
+        text = "";
+    return obj_load(name, text, length, out, materials, material_count, err);
 }

@@ -25,10 +25,26 @@ typedef struct {
     size_t row_bytes;
 } packed_image;
 
+/* libpng's own handlers print "libpng error: ..." on stderr; lumina's rule is one line per
+ * failure, its own, so the error handler only jumps back (the caller names the file and
+ * errno's reason) and warnings, which change nothing written, are dropped. */
+static void png_error_quietly(png_structp png, png_const_charp message)
+{
+    (void)message;
+    png_longjmp(png, 1);
+}
+
+static void png_warning_quietly(png_structp png, png_const_charp message)
+{
+    (void)png;
+    (void)message;
+}
+
 /* libpng reports errors by longjmp; nothing the jump crosses needs cleaning but the structs. */
 static bool write_png_stream(FILE *f, const packed_image *img)
 {
-    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, png_error_quietly,
+                                              png_warning_quietly);
     if (!png)
         return false;
     png_infop info = png_create_info_struct(png);
@@ -72,6 +88,9 @@ static bool write_png_atomically(const char *path, const packed_image *img, lum_
     int e = errno;
     if (f) {
         ok = fflush(f) == 0 && ok;
+        /* On the disk before the rename, so a crash leaves the old image or the whole new
+         * one; EINVAL: a file that cannot be synced (a pipe, a special file) is fine. */
+        ok = ok && (fsync(fd) == 0 || errno == EINVAL);
         e = ok ? 0 : (errno ? errno : EIO);
         ok = fclose(f) == 0 && ok;
     } else {

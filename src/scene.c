@@ -257,12 +257,22 @@ static bool tokenize(parser *p, const char *line, int len)
     return true;
 }
 
+/* A word strtod would read as a hexadecimal number ("0x10", "-0X1p3"): not accepted, so
+ * that every number in a scene reads the same to a person as to the program. */
+static bool is_hex_number(const char *s)
+{
+    if (*s == '+' || *s == '-')
+        s++;
+    return s[0] == '0' && (s[1] == 'x' || s[1] == 'X');
+}
+
 /* strtod over the whole token; finite as a float. Rejects "1.5x", "nan", "inf", "1e999",
- * and 1e39 (finite as a double, infinite as a float). */
+ * "0x10" (hexadecimal), and 1e39 (finite as a double, infinite as a float). */
 static bool token_to_float(const token *t, float *out)
 {
     const char *s = t->text;
-    if (t->len == 0 || is_space(s[0]) || s[0] == '\n' || s[0] == '\f' || s[0] == '\v')
+    if (t->len == 0 || is_space(s[0]) || s[0] == '\n' || s[0] == '\f' || s[0] == '\v' ||
+        is_hex_number(s))
         return false;
     char *end;
     double d = strtod(s, &end);
@@ -276,6 +286,9 @@ static bool parse_finite(parser *p, const token *t, float *out)
 {
     if (token_to_float(t, out))
         return true;
+    if (is_hex_number(t->text))
+        return fail_at(p, t->column, "'%s' is not a decimal number (hexadecimal is not accepted)",
+                       show(t).s);
     char *end;
     if (t->len > 0 && !is_space(t->text[0]) && isfinite(strtod(t->text, &end)) && *end == '\0')
         return fail_at(p, t->column, "'%s' is not a finite number as a float (beyond 3.4e38)",
@@ -636,13 +649,13 @@ static bool camera_check(parser *p)
     const lum_camera *c = &p->scene->camera;
     where at = latest(latest(p->eye_at, p->target_at), p->up_at);
     /* In double, where neither the difference nor the products below can overflow. */
-    double f[3] = {(double)c->target.x - c->eye.x, (double)c->target.y - c->eye.y,
-                   (double)c->target.z - c->eye.z};
-    double u[3] = {c->up.x, c->up.y, c->up.z};
+    const double f[3] = {(double)c->target.x - c->eye.x, (double)c->target.y - c->eye.y,
+                         (double)c->target.z - c->eye.z};
+    const double u[3] = {c->up.x, c->up.y, c->up.z};
     if (f[0] == 0.0 && f[1] == 0.0 && f[2] == 0.0)
         return fail_where(p, at, "the camera's eye and target are the same point");
-    double cross[3] = {f[1] * u[2] - f[2] * u[1], f[2] * u[0] - f[0] * u[2],
-                       f[0] * u[1] - f[1] * u[0]};
+    const double cross[3] = {f[1] * u[2] - f[2] * u[1], f[2] * u[0] - f[0] * u[2],
+                             f[0] * u[1] - f[1] * u[0]};
     double fl = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
     double ul = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
     double sine = sqrt(cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2]) / (fl * ul);
@@ -1522,6 +1535,8 @@ static bool parse_text(parser *p, const char *text, size_t len)
         p->line++;
         const char *nl = memchr(pos, '\n', (size_t)(end - pos));
         size_t n = nl ? (size_t)(nl - pos) : (size_t)(end - pos);
+        /* cppcheck 2.10 takes nl - pos for positive; it is 0 on an empty line */
+        /* cppcheck-suppress knownConditionTrueFalse */
         size_t content = n > 0 && pos[n - 1] == '\r' ? n - 1 : n;
         if (content > SCENE_LINE_MAX)
             return fail_at(p, SCENE_LINE_MAX + 1, "the line is longer than %d bytes", SCENE_LINE_MAX);

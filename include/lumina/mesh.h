@@ -12,6 +12,7 @@
 #ifndef LUMINA_MESH_H
 #define LUMINA_MESH_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #include "lumina/error.h"
@@ -115,5 +116,11 @@ typedef struct {
  * (lum_mesh_compute_vertex_normals). Errors name file, line and column. */
 bool lum_obj_load(const char *path, lum_mesh *out, lum_named_material **materials,
                   int *material_count, lum_error *err);
+
+/* The same from the `length` bytes at `text` (no NUL needed at the end; a NUL inside is an
+ * error, as in a file): `name` is the path messages give, and mtllib files are read from
+ * its folder. */
+bool lum_obj_parse(const char *text, size_t length, const char *name, lum_mesh *out,
+                   lum_named_material **materials, int *material_count, lum_error *err);
 
 #endif
