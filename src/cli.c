@@ -10,9 +10,12 @@
 #include <sys/stat.h>
 #include <time.h>
 
+#include "lumina/args.h"
+#include "lumina/compare.h"
 #include "lumina/image.h"
 #include "lumina/inspect.h"
 #include "lumina/probe.h"
+#include "lumina/reference.h"
 #include "lumina/render.h"
 #include "lumina/scene.h"
 #include "lumina/suggest.h"
@@ -21,10 +24,12 @@
 
 static const char USAGE[] =
     "usage: lumina render SCENE.scene [-o OUT.png] [options]\n"
+    "       lumina compare A.png B.png [--heatmap OUT.png] [--threshold N] [--background R,G,B]\n"
     "       lumina --help | --version\n"
     "\n"
     "lumina renders a lit 3D scene to PNG on the CPU: a hand-written rasterizer with the\n"
-    "OpenGL fixed-function Phong lighting equation. See `lumina render --help`.\n";
+    "OpenGL fixed-function Phong lighting equation. See `lumina render --help`; `lumina\n"
+    "compare --help` for the error metrics between two images.\n";
 
 static const char RENDER_USAGE[] =
     "usage: lumina render SCENE.scene [-o OUT.png] [options]\n"
@@ -45,6 +50,14 @@ static const char RENDER_USAGE[] =
     "  --frames K                time the frame: render it once to warm up, then K times\n"
     "                            (1..10000), and print the median and fastest frame in ms\n"
     "                            (loading the scene and writing the PNG are not timed)\n"
+    "\n"
+    "Ground truth:\n"
+    "  --reference               render the slow reference instead: coverage exact in double,\n"
+    "                            the equation at every sample whatever the shading, spheres,\n"
+    "                            cylinders and planes as exact shapes with exact normals\n"
+    "  --reference-mesh          the same reference with every object as its triangle mesh\n"
+    "  --samples N               with a reference: N x N samples per pixel, box filtered,\n"
+    "                            1..16 (default 1, the pixel centre)\n"
     "\n"
     "Seeing inside:\n"
     "  --aov NAME                also write one part of the computation beside the image,\n"
@@ -69,6 +82,8 @@ typedef struct {
     int lights;                             /* -1: all the scene's lights */
     int threads;                            /* 0: the number of cores */
     int frames;                             /* 0: render once, untimed */
+    int reference;                          /* 0: the fast path; 1: analytic; 2: mesh reference */
+    int samples;                            /* 0: not given (1 per pixel) */
     bool aov[LUM_AOV_COUNT];
     int aov_light;
     bool stats;
@@ -98,17 +113,6 @@ static int parse_choice(const char *option, const char *value, const char *const
     return -1;
 }
 
-static bool parse_int(const char *s, int lo, int hi, int *out)
-{
-    char *end;
-    errno = 0;
-    long v = strtol(s, &end, 10);
-    if (errno || end == s || *end || v < lo || v > hi)
-        return false;
-    *out = (int)v;
-    return true;
-}
-
 /* "A<sep>B" with A and B whole numbers in [lo, hi]: the sizes WxH and the points X,Y. */
 static bool parse_pair(const char *s, char sep, int lo, int hi, int *a, int *b)
 {
@@ -118,20 +122,40 @@ static bool parse_pair(const char *s, char sep, int lo, int hi, int *a, int *b)
         return false;
     memcpy(buf, s, (size_t)(at - s));
     buf[at - s] = '\0';
-    return parse_int(buf, lo, hi, a) && parse_int(at + 1, lo, hi, b);
+    return lum_parse_int(buf, lo, hi, a) && lum_parse_int(at + 1, lo, hi, b);
 }
 
 /* Options that take a value, in the order of parse_render_args' switch; then the flags. */
 static const char *const OPTIONS[] = {"--output", "--shading", "--normals", "--specular",
                                       "--size",   "--raster",  "--subpixel-bits", "--aov",
                                       "--aov-light", "--probe", "--lights", "--threads",
-                                      "--frames", "--stats", "--help"};
-enum { FIRST_FLAG = 13 };
+                                      "--frames", "--samples", "--stats", "--help",
+                                      "--reference", "--reference-mesh"};
+enum { FIRST_FLAG = 14 };
 static const char *const SHADINGS[] = {"flat", "gouraud", "phong"};
 static const char *const NORMALS[] = {"face", "vertex"};
 static const char *const SPECULARS[] = {"phong", "blinn"};
 static const char *const RASTERS[] = {"fixed", "float"};
 #define COUNT(a) ((int)(sizeof(a) / sizeof((a)[0])))
+
+/* --samples needs a reference; the tools that look inside a render (and --frames) look
+ * inside the fast path, so they do not combine with one. -1 when the arguments agree. */
+static int check_reference_args(const render_args *a)
+{
+    if (a->samples > 0 && !a->reference)
+        return usage_error("--samples needs --reference or --reference-mesh%s%s", "", "");
+    if (!a->reference)
+        return -1;
+    bool aov = false;
+    for (int k = 0; k < LUM_AOV_COUNT; k++)
+        aov = aov || a->aov[k];
+    const char *other = aov ? "--aov" : a->probe ? "--probe" : a->stats ? "--stats"
+                      : a->frames > 0 ? "--frames" : NULL;
+    if (other)
+        return usage_error("%s shows the fast renderer; it does not combine with %s", other,
+                           a->reference == 1 ? "--reference" : "--reference-mesh");
+    return -1;
+}
 
 /* Returns -1 to go on, or the exit status. */
 static int parse_render_args(int argc, char **argv, render_args *a)
@@ -152,6 +176,10 @@ static int parse_render_args(int argc, char **argv, render_args *a)
         }
         if (strcmp(arg, "--stats") == 0) {
             a->stats = true;
+            continue;
+        }
+        if (strcmp(arg, "--reference") == 0 || strcmp(arg, "--reference-mesh") == 0) {
+            a->reference = strcmp(arg, "--reference") == 0 ? 1 : 2;
             continue;
         }
         bool is_output = strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0;
@@ -178,7 +206,7 @@ static int parse_render_args(int argc, char **argv, render_args *a)
             break;
         case 5: a->raster = parse_choice(arg, value, RASTERS, COUNT(RASTERS)); break;
         case 6:
-            if (!parse_int(value, LUM_SUBPIXEL_BITS_MIN, LUM_SUBPIXEL_BITS_MAX, &a->subpixel_bits))
+            if (!lum_parse_int(value, LUM_SUBPIXEL_BITS_MIN, LUM_SUBPIXEL_BITS_MAX, &a->subpixel_bits))
                 return usage_error("--subpixel-bits: '%s' is not a whole number in 1..8%s", value,
                                    "");
             break;
@@ -194,7 +222,7 @@ static int parse_render_args(int argc, char **argv, render_args *a)
             }
             break;
         case 8:
-            if (!parse_int(value, 0, LUM_MAX_LIGHTS - 1, &a->aov_light))
+            if (!lum_parse_int(value, 0, LUM_MAX_LIGHTS - 1, &a->aov_light))
                 return usage_error("--aov-light: '%s' is not a light number in 0..63%s", value, "");
             break;
         case 9:
@@ -204,16 +232,20 @@ static int parse_render_args(int argc, char **argv, render_args *a)
             a->probe = true;
             break;
         case 10:
-            if (!parse_int(value, 0, LUM_MAX_LIGHTS, &a->lights))
+            if (!lum_parse_int(value, 0, LUM_MAX_LIGHTS, &a->lights))
                 return usage_error("--lights: '%s' is not a whole number in 0..64%s", value, "");
             break;
         case 11:
-            if (!parse_int(value, 1, LUM_MAX_THREADS, &a->threads))
+            if (!lum_parse_int(value, 1, LUM_MAX_THREADS, &a->threads))
                 return usage_error("--threads: '%s' is not a whole number in 1..64%s", value, "");
             break;
         case 12:
-            if (!parse_int(value, 1, 10000, &a->frames))
+            if (!lum_parse_int(value, 1, 10000, &a->frames))
                 return usage_error("--frames: '%s' is not a whole number in 1..10000%s", value, "");
+            break;
+        case 13:
+            if (!lum_parse_int(value, 1, LUM_REFERENCE_MAX_SAMPLES, &a->samples))
+                return usage_error("--samples: '%s' is not a whole number in 1..16%s", value, "");
             break;
         }
         if ((known == 1 && a->shading < 0) || (known == 2 && a->normals < 0) ||
@@ -222,7 +254,7 @@ static int parse_render_args(int argc, char **argv, render_args *a)
     }
     if (!a->scene_path)
         return usage_error("render needs a scene file%s%s", "", "");
-    return -1;
+    return check_reference_args(a);
 }
 
 static void apply_overrides(const render_args *a, lum_scene *s)
@@ -389,7 +421,11 @@ static int command_render(int argc, char **argv)
     lum_framebuffer fb = {0};
     lum_stats stats = {0};
     lum_render_request request = {.output = LUM_OUTPUT_COLOR, .measure_time = a.stats};
-    if (ok && a.frames > 0)
+    lum_reference_options reference = {.samples = a.samples > 0 ? a.samples : 1,
+                                       .analytic = a.reference == 1};
+    if (ok && a.reference)
+        ok = lum_render_reference(&scene, &reference, &fb, &err);
+    else if (ok && a.frames > 0)
         ok = render_timed(&scene, a.frames, &request, &fb, &stats, &err);
     else if (ok)
         ok = lum_render_scene_with(&scene, &request, &fb, &stats, &err);
@@ -431,7 +467,9 @@ int main(int argc, char **argv)
     }
     if (strcmp(cmd, "render") == 0)
         return command_render(argc - 2, argv + 2);
-    static const char *const COMMANDS[] = {"render", "--help", "--version"};
+    if (strcmp(cmd, "compare") == 0)
+        return lum_command_compare(argc - 2, argv + 2);
+    static const char *const COMMANDS[] = {"render", "compare", "--help", "--version"};
     const char *near = lum_suggest(cmd, COMMANDS, COUNT(COMMANDS));
     if (near)
         fprintf(stderr, "lumina: unknown command '%s'; did you mean '%s'?\n", cmd, near);

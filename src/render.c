@@ -26,7 +26,7 @@ lum_mat4 lum_scene_projection_matrix(const lum_scene *scene)
 /* A light given in world space moves with the camera: its position (a point or, with w = 0,
  * a direction) and spot direction are multiplied by the view matrix, as glLightfv does with
  * the model-view matrix current when it is called after gluLookAt. */
-static lum_light light_in_eye_space(const lum_scene_light *sl, const lum_mat4 *view)
+lum_light lum_scene_light_in_eye_space(const lum_scene_light *sl, const lum_mat4 *view)
 {
     lum_light l = sl->light;
     if (sl->space == LUM_SPACE_WORLD) {
@@ -37,9 +37,8 @@ static lum_light light_in_eye_space(const lum_scene_light *sl, const lum_mat4 *v
     return l;
 }
 
-static bool build_object_mesh(const lum_scene_object *o, lum_mesh *mesh,
-                              lum_named_material **materials, int *material_count,
-                              lum_error *err)
+bool lum_scene_object_mesh(const lum_scene_object *o, lum_mesh *mesh,
+                           lum_named_material **materials, int *material_count, lum_error *err)
 {
     *materials = NULL;
     *material_count = 0;
@@ -254,7 +253,7 @@ static bool prepare_object(lum_render_plan *plan, int object_index, lum_error *e
     lum_mesh built = {0}, faceted = {0};
     lum_named_material *obj_materials = NULL;
     int obj_material_count = 0;
-    bool ok = build_object_mesh(o, &built, &obj_materials, &obj_material_count, err);
+    bool ok = lum_scene_object_mesh(o, &built, &obj_materials, &obj_material_count, err);
     const lum_mesh *mesh = &built;
     if (ok && plan->scene->options.normals == LUM_NORMALS_FACE) {
         ok = lum_mesh_with_face_normals(&built, &faceted, err);
@@ -282,7 +281,7 @@ bool lum_render_prepare(const lum_scene *scene, lum_render_plan *plan, lum_error
     if (!plan->lights)
         return lum_fail_oom(err, NULL);
     for (int i = 0; i < scene->light_count; i++)
-        plan->lights[i] = light_in_eye_space(&scene->lights[i], &plan->view);
+        plan->lights[i] = lum_scene_light_in_eye_space(&scene->lights[i], &plan->view);
     for (int i = 0; i < scene->object_count; i++)
         if (!prepare_object(plan, i, err)) {
             lum_render_plan_free(plan);

@@ -11,6 +11,16 @@
 lum_mat4 lum_scene_view_matrix(const lum_scene *scene);
 lum_mat4 lum_scene_projection_matrix(const lum_scene *scene);
 
+/* A scene light in eye space: a world-space light's position (a point, or with w = 0 a
+ * direction) and spot direction times the view matrix, as glLightfv after gluLookAt; then
+ * lum_light_prepare. */
+lum_light lum_scene_light_in_eye_space(const lum_scene_light *sl, const lum_mat4 *view);
+
+/* The model-space mesh of a scene object, built as its kind says (an OBJ file is loaded,
+ * with its materials in *materials, caller frees; NULL and 0 for the built-in shapes). */
+bool lum_scene_object_mesh(const lum_scene_object *o, lum_mesh *mesh,
+                           lum_named_material **materials, int *material_count, lum_error *err);
+
 /* Render into fb, which this initializes to the scene's size (free it with
  * lum_framebuffer_free, also after a failure). stats may be NULL. */
 bool lum_render_scene(const lum_scene *scene, lum_framebuffer *fb, lum_stats *stats,
