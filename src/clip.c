@@ -63,6 +63,12 @@ static bool plane_enabled(int plane, const lum_clip_planes *cp)
  * below), which setup then divided by: inf or NaN, and for a vertex at the eye (0, 0, 0, 0)
  * one that no guard plane removes. From the outside end, s is tiny but exact to double
  * precision, and w lands on 1e-30 (the clamp guards the last rounding to float). */
+/* a + t (b - a) in double, rounded once to float. */
+static float lerp_coordinate(float a, float b, double t)
+{
+    return (float)(a + t * ((double)b - a));
+}
+
 static lum_clip_vertex intersect(int plane, const lum_clip_vertex *inside, double d_in,
                                  const lum_clip_vertex *outside, double d_out, int varying_count)
 {
@@ -71,10 +77,10 @@ static lum_clip_vertex intersect(int plane, const lum_clip_vertex *inside, doubl
     const lum_clip_vertex *other = from_outside ? inside : outside;
     double t = from_outside ? d_out / (d_out - d_in) : d_in / (d_in - d_out);
     lum_clip_vertex r;
-    const float *a = &base->position.x, *b = &other->position.x;
-    float *o = &r.position.x;
-    for (int k = 0; k < 4; k++)
-        o[k] = (float)(a[k] + t * ((double)b[k] - a[k]));
+    r.position = (lum_vec4){lerp_coordinate(base->position.x, other->position.x, t),
+                            lerp_coordinate(base->position.y, other->position.y, t),
+                            lerp_coordinate(base->position.z, other->position.z, t),
+                            lerp_coordinate(base->position.w, other->position.w, t)};
     if (from_outside && !(r.position.w >= LUM_CLIP_W_MIN))
         r.position.w = LUM_CLIP_W_MIN;
     for (int k = 0; k < varying_count; k++)

@@ -9,7 +9,7 @@
 #include <math.h>
 #include <stddef.h>
 
-const int LUM_COMPARE_OVER_STEPS[LUM_COMPARE_OVER_COUNT] = {0, 1, 4};
+const int LUM_COMPARE_OVER_STEPS[LUM_COMPARE_OVER_COUNT] = {0, 1, 2, 4};
 
 /* Everything the metrics need, summed over the pixels. */
 typedef struct {

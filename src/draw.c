@@ -88,6 +88,37 @@ static bool triangle_vertices(const lum_draw_call *call, const lum_clip_vertex *
     return true;
 }
 
+/* Triangle i clipped into poly: its vertex count, 0 when nothing is left (counted in the
+ * stats either way); v gets the triangle's shaded vertices. */
+static int clip_triangle_at(const lum_draw_call *call, const lum_clip_planes *planes,
+                            const lum_clip_vertex *shaded, int i, const lum_clip_vertex *v[3],
+                            lum_clip_vertex poly[LUM_CLIP_MAX_VERTICES], bool *clipped,
+                            lum_stats *stats)
+{
+    *clipped = false;
+    if (!triangle_vertices(call, shaded, i, v, stats))
+        return 0;
+    double t1 = now(call->measure_time);
+    int n = lum_clip_triangle(v, planes, call->program.varying_count, poly, clipped);
+    stats->seconds_clip += now(call->measure_time) - t1;
+    if (n < 3) {
+        stats->triangles_outside++;
+        *clipped = false;
+        return 0;
+    }
+    if (*clipped)
+        stats->triangles_clipped++;
+    return n;
+}
+
+/* The clipped polygon is convex: a fan from its first vertex covers it exactly. Piece k's
+ * edges (bit j: vertex j to j + 1) on the polygon's outline: poly0-polyk only for k = 1,
+ * polyk-polyk+1 always, polyk+1-poly0 only for the last piece. */
+static unsigned fan_outline(int k, int n)
+{
+    return 2u | (k == 1 ? 1u : 0u) | (k + 2 == n ? 4u : 0u);
+}
+
 /* The single-threaded draw: each triangle is clipped, set up and rasterized at once (and
  * the raster hooks see them in order). */
 static void draw_immediate(lum_framebuffer *fb, const lum_draw_call *call,
@@ -96,31 +127,16 @@ static void draw_immediate(lum_framebuffer *fb, const lum_draw_call *call,
     lum_clip_planes planes = lum_clip_planes_for_viewport(fb->width, fb->height, call->finite_far);
     for (int i = 0; i < call->triangle_count; i++) {
         const lum_clip_vertex *v[3];
-        if (!triangle_vertices(call, shaded, i, v, stats))
-            continue;
-        double t1 = now(call->measure_time);
         lum_clip_vertex poly[LUM_CLIP_MAX_VERTICES];
         bool clipped;
-        int n = lum_clip_triangle(v, &planes, call->program.varying_count, poly, &clipped);
-        stats->seconds_clip += now(call->measure_time) - t1;
-        if (n < 3) {
-            stats->triangles_outside++;
-            continue;
-        }
-        const float *provoking = v[2]->varyings;
-        if (!clipped) {
+        int n = clip_triangle_at(call, &planes, shaded, i, v, poly, &clipped, stats);
+        const float *provoking = n ? v[2]->varyings : NULL;
+        if (n && !clipped)
             draw_piece(fb, call, v[0], v[1], v[2], provoking, i, false, 7u, stats);
-            continue;
-        }
-        stats->triangles_clipped++;
-        /* The clipped polygon is convex: a fan from its first vertex covers it exactly.
-         * Piece k's edges: poly0-polyk is the outline only for k = 1, polyk-polyk+1
-         * always, polyk+1-poly0 only for the last piece. */
-        for (int k = 1; k + 1 < n; k++) {
+        for (int k = 1; clipped && k + 1 < n; k++) {
             stats->clip_triangles_out++;
-            unsigned outline = 2u | (k == 1 ? 1u : 0u) | (k + 2 == n ? 4u : 0u);
-            draw_piece(fb, call, &poly[0], &poly[k], &poly[k + 1], provoking, i, true, outline,
-                       stats);
+            draw_piece(fb, call, &poly[0], &poly[k], &poly[k + 1], provoking, i, true,
+                       fan_outline(k, n), stats);
         }
     }
 }
@@ -287,17 +303,11 @@ static bool draw_tiled(lum_framebuffer *fb, const lum_draw_call *call,
     lum_clip_planes planes = lum_clip_planes_for_viewport(fb->width, fb->height, call->finite_far);
     for (int i = 0; ok && i < call->triangle_count; i++) {
         const lum_clip_vertex *v[3];
-        if (!triangle_vertices(call, shaded, i, v, stats))
-            continue;
-        double t1 = now(call->measure_time);
         lum_clip_vertex poly[LUM_CLIP_MAX_VERTICES];
         bool clipped;
-        int n = lum_clip_triangle(v, &planes, call->program.varying_count, poly, &clipped);
-        stats->seconds_clip += now(call->measure_time) - t1;
-        if (n < 3) {
-            stats->triangles_outside++;
+        int n = clip_triangle_at(call, &planes, shaded, i, v, poly, &clipped, stats);
+        if (n == 0)
             continue;
-        }
         int pieces = clipped ? n - 2 : 1;
         if ((d->tri_count + pieces > PENDING_TRIANGLES ||
              (clipped && d->pool_count + n > PENDING_CLIP_VERTICES)) &&
@@ -308,15 +318,14 @@ static bool draw_tiled(lum_framebuffer *fb, const lum_draw_call *call,
             setup_pending(d, v[0], v[1], v[2], provoking, false, 7u, stats);
             continue;
         }
-        stats->triangles_clipped++;
         lum_clip_vertex *kept = &d->pool[d->pool_count];
         for (int k = 0; k < n; k++)
             kept[k] = poly[k];
         d->pool_count += n;
         for (int k = 1; k + 1 < n; k++) {
             stats->clip_triangles_out++;
-            unsigned outline = 2u | (k == 1 ? 1u : 0u) | (k + 2 == n ? 4u : 0u);
-            setup_pending(d, &kept[0], &kept[k], &kept[k + 1], provoking, true, outline, stats);
+            setup_pending(d, &kept[0], &kept[k], &kept[k + 1], provoking, true,
+                          fan_outline(k, n), stats);
         }
     }
     ok = ok && flush(d, stats);

@@ -221,7 +221,8 @@ static LUM_ALWAYS_INLINE void add_light(const lum_light_batch_plan *plan,
      * finite term times a weight of 0), which leaves the +0-started sums unchanged. */
     for (int i = 0; i < n; i++) {
         bool l_zero = (s->lx[i] == 0.0f) & (s->ly[i] == 0.0f) & (s->lz[i] == 0.0f);
-        s->lit[i] = lum_select((s->has_normal[i] != 0.0f) & !l_zero, s->weight[i], 0.0f);
+        bool lit = (s->has_normal[i] != 0.0f) & (l_zero == false);
+        s->lit[i] = lum_select(lit, s->weight[i], 0.0f);
         s->ndl[i] = s->nx[i] * s->lx[i] + s->ny[i] * s->ly[i] + s->nz[i] * s->lz[i];
     }
     if (b->has_ambient)

@@ -134,6 +134,8 @@ typedef struct {
 static void interpolate_varyings(const lum_setup_triangle *t, const lum_program *p,
                                  lum_fragment_batch *b, const batch_weights *bw)
 {
+    /* cppcheck-suppress ctuuninitvar ; a batch is read up to its count, which its filler
+     * wrote (cppcheck sees the rest of the struct uninitialized) */
     const int n = b->count;
     const float *l0 = bw->lambda[0], *l1 = bw->lambda[1], *l2 = bw->lambda[2];
     float mu0[LUM_FRAGMENT_BATCH], mu1[LUM_FRAGMENT_BATCH], mu2[LUM_FRAGMENT_BATCH];
@@ -241,6 +243,7 @@ typedef struct {
 static void shade_pending(lum_framebuffer *fb, const lum_setup_triangle *t, const lum_program *p,
                           pending_fragments *f)
 {
+    /* cppcheck-suppress ctuuninitvar ; read up to its count, which depth_test_block wrote */
     if (f->batch.count == 0)
         return;
     interpolate_varyings(t, p, &f->batch, &f->weights);

@@ -321,7 +321,7 @@ static bool primitive_box(const reference_frame *f, const ref_object *r, int tri
                                                                  c & 2 ? hi.y : lo.y,
                                                                  c & 4 ? hi.z : lo.z)));
     } else {
-        const uint32_t *idx = &r->mesh.indices[3 * triangle];
+        const uint32_t *idx = r->mesh.indices + 3 * (size_t)triangle;
         for (int k = 0; k < 3; k++) {
             if (idx[k] >= (uint32_t)r->mesh.vertex_count)
                 return false;
@@ -393,7 +393,7 @@ typedef struct {
 
 static bool setup_triangle(const ref_object *r, int t, lum_cull cull, triangle_setup *ts)
 {
-    const uint32_t *idx = &r->mesh.indices[3 * t];
+    const uint32_t *idx = r->mesh.indices + 3 * (size_t)t;
     lum_dvec3 q[3];
     for (int k = 0; k < 3; k++) {
         dvec4 c = r->clip_pos[idx[k]];
@@ -551,7 +551,7 @@ static void triangle_surface(const reference_frame *f, const sample_hit *h, lum_
                              lum_dvec3 *n, lum_material *m)
 {
     const ref_object *r = &f->objects[h->object];
-    const uint32_t *idx = &r->mesh.indices[3 * h->triangle];
+    const uint32_t *idx = r->mesh.indices + 3 * (size_t)h->triangle;
     *p = *n = lum_dvec3_make(0, 0, 0);
     for (int k = 0; k < 3; k++) {
         *p = lum_dvec3_add(*p, lum_dvec3_scale(r->eye_pos[idx[k]], h->weights[k]));

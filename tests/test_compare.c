@@ -38,7 +38,8 @@
  *   sum d^2   = 1 + (4 + 9) + (25 + 100) + (100 + 400 + 900) = 1539
  *   rmse      = sqrt(1539 / 18) = sqrt(85.5) = 9.2466210...
  *   psnr      = 20 log10(255 / 9.2466210...) = 28.8111425 dB
- *   over 0: pixels 1-4 = 4;  over 1: pixels 2-4 = 3;  over 4: pixels 3, 4 = 2
+ *   over 0: pixels 1-4 = 4;  over 1: pixels 2-4 = 3;  over 2: pixels 2-4 = 3 (pixel 2 is 3);
+ *   over 4: pixels 3, 4 = 2
  *   covered A: 3, 4, 5 = 3;  covered B: 1, 2, 3, 5 = 4;  mismatch: 1, 2, 4 = 3;  either: 5
  */
 enum { KNOWN_W = 3, KNOWN_H = 2 };
@@ -72,7 +73,8 @@ static void test_known_pattern_exact(void **state)
     assert_true(fabs(r.psnr_db - 28.8111425) < 1e-6);
     assert_int_equal(r.over[0], 4);
     assert_int_equal(r.over[1], 3);
-    assert_int_equal(r.over[2], 2);
+    assert_int_equal(r.over[2], 3);
+    assert_int_equal(r.over[3], 2);
     assert_int_equal(r.covered_a, 3);
     assert_int_equal(r.covered_b, 4);
     assert_int_equal(r.coverage_mismatch, 3);
@@ -114,7 +116,7 @@ static void test_identical_images(void **state)
     assert_true(r.mean_abs == 0.0);
     assert_true(r.rmse == 0.0);
     assert_true(isinf(r.psnr_db) && r.psnr_db > 0);
-    for (int k = 0; k < 3; k++)
+    for (int k = 0; k < LUM_COMPARE_OVER_COUNT; k++)
         assert_int_equal(r.over[k], 0);
     assert_int_equal(r.covered_a, r.covered_b);
     assert_int_equal(r.coverage_mismatch, 0);
@@ -182,7 +184,7 @@ static void test_large_image_no_overflow(void **state)
     assert_true(r.mean_abs == 255.0);
     assert_true(r.rmse == 255.0);
     assert_true(r.psnr_db == 0.0);
-    for (int k = 0; k < 3; k++)
+    for (int k = 0; k < LUM_COMPARE_OVER_COUNT; k++)
         assert_int_equal(r.over[k], pixels);
     assert_int_equal(r.covered_a, 0);
     assert_int_equal(r.covered_b, pixels);

@@ -22,8 +22,8 @@
 #include "lumina/error.h"
 
 /* The thresholds of lum_compare_result.over, in 8-bit steps. */
-#define LUM_COMPARE_OVER_COUNT 3
-extern const int LUM_COMPARE_OVER_STEPS[LUM_COMPARE_OVER_COUNT]; /* 0, 1, 4 */
+#define LUM_COMPARE_OVER_COUNT 4
+extern const int LUM_COMPARE_OVER_STEPS[LUM_COMPARE_OVER_COUNT]; /* 0, 1, 2, 4 */
 
 typedef struct {
     int width, height;
@@ -33,7 +33,8 @@ typedef struct {
     double mean_abs;         /* over all pixels and the 3 channels */
     double rmse;             /* over all pixels and the 3 channels, in 8-bit steps */
     double psnr_db;          /* 20 log10(255 / rmse); INFINITY when identical */
-    long over[3];            /* pixels whose largest channel difference is > 0, > 1, > 4 steps */
+    long over[LUM_COMPARE_OVER_COUNT]; /* pixels whose largest channel difference is > 0, > 1,
+                                          > 2 (the Phong criterion against Mesa), > 4 steps */
     long covered_a, covered_b;     /* pixels that are not background in A, in B */
     long coverage_mismatch;  /* covered in one image and background in the other */
 } lum_compare_result;
