@@ -107,7 +107,8 @@ static int parse_choice(const char *option, const char *value, const char *const
             return i;
     const char *near = lum_suggest(value, choices, n);
     if (near)
-        fprintf(stderr, "lumina: %s: unknown value '%s'; did you mean '%s'?\n", option, value, near);
+        fprintf(stderr, "lumina: %s: unknown value '%s'; did you mean '%s'?\n", option, value,
+                near);
     else
         fprintf(stderr, "lumina: %s: unknown value '%s'\n", option, value);
     return -1;
@@ -126,11 +127,10 @@ static bool parse_pair(const char *s, char sep, int lo, int hi, int *a, int *b)
 }
 
 /* Options that take a value, in the order of parse_render_args' switch; then the flags. */
-static const char *const OPTIONS[] = {"--output", "--shading", "--normals", "--specular",
-                                      "--size",   "--raster",  "--subpixel-bits", "--aov",
-                                      "--aov-light", "--probe", "--lights", "--threads",
-                                      "--frames", "--samples", "--stats", "--help",
-                                      "--reference", "--reference-mesh"};
+static const char *const OPTIONS[] = {
+    "--output",        "--shading", "--normals",   "--specular", "--size",      "--raster",
+    "--subpixel-bits", "--aov",     "--aov-light", "--probe",    "--lights",    "--threads",
+    "--frames",        "--samples", "--stats",     "--help",     "--reference", "--reference-mesh"};
 enum { FIRST_FLAG = 14 };
 static const char *const SHADINGS[] = {"flat", "gouraud", "phong"};
 static const char *const NORMALS[] = {"face", "vertex"};
@@ -149,8 +149,11 @@ static int check_reference_args(const render_args *a)
     bool aov = false;
     for (int k = 0; k < LUM_AOV_COUNT; k++)
         aov = aov || a->aov[k];
-    const char *other = aov ? "--aov" : a->probe ? "--probe" : a->stats ? "--stats"
-                      : a->frames > 0 ? "--frames" : NULL;
+    const char *other = aov             ? "--aov"
+                        : a->probe      ? "--probe"
+                        : a->stats      ? "--stats"
+                        : a->frames > 0 ? "--frames"
+                                        : NULL;
     if (other)
         return usage_error("%s shows the fast renderer; it does not combine with %s", other,
                            a->reference == 1 ? "--reference" : "--reference-mesh");
@@ -206,7 +209,8 @@ static int parse_render_args(int argc, char **argv, render_args *a)
             break;
         case 5: a->raster = parse_choice(arg, value, RASTERS, COUNT(RASTERS)); break;
         case 6:
-            if (!lum_parse_int(value, LUM_SUBPIXEL_BITS_MIN, LUM_SUBPIXEL_BITS_MAX, &a->subpixel_bits))
+            if (!lum_parse_int(value, LUM_SUBPIXEL_BITS_MIN, LUM_SUBPIXEL_BITS_MAX,
+                               &a->subpixel_bits))
                 return usage_error("--subpixel-bits: '%s' is not a whole number in 1..8%s", value,
                                    "");
             break;
@@ -259,11 +263,16 @@ static int parse_render_args(int argc, char **argv, render_args *a)
 
 static void apply_overrides(const render_args *a, lum_scene *s)
 {
-    if (a->shading >= 0) s->options.shading = (lum_shading)a->shading;
-    if (a->normals >= 0) s->options.normals = (lum_normals)a->normals;
-    if (a->raster >= 0) s->options.raster = (lum_raster_mode)a->raster;
-    if (a->specular >= 0) s->light_model.specular_model = (lum_specular_model)a->specular;
-    if (a->subpixel_bits > 0) s->options.subpixel_bits = a->subpixel_bits;
+    if (a->shading >= 0)
+        s->options.shading = (lum_shading)a->shading;
+    if (a->normals >= 0)
+        s->options.normals = (lum_normals)a->normals;
+    if (a->raster >= 0)
+        s->options.raster = (lum_raster_mode)a->raster;
+    if (a->specular >= 0)
+        s->light_model.specular_model = (lum_specular_model)a->specular;
+    if (a->subpixel_bits > 0)
+        s->options.subpixel_bits = a->subpixel_bits;
     if (a->width > 0) {
         s->width = a->width;
         s->height = a->height;
@@ -316,8 +325,8 @@ static void print_stats(const lum_stats *s, const lum_scene *scene)
            s->triangles_outside);
     printf("  raster   %9.3f ms  %ld triangles rasterized; blocks: %ld visited, %ld rejected, %ld"
            " accepted whole (the time includes fragment shading)\n",
-           1e3 * s->seconds_raster, s->triangles_rasterized, s->blocks_visited,
-           s->blocks_rejected, s->blocks_accepted_whole);
+           1e3 * s->seconds_raster, s->triangles_rasterized, s->blocks_visited, s->blocks_rejected,
+           s->blocks_accepted_whole);
     printf("  fragment              %ld covered, %ld passed the depth test, %ld shaded\n",
            s->fragments_covered, s->fragments_passed_depth, s->fragments_passed_depth);
 }
@@ -415,8 +424,9 @@ static int command_render(int argc, char **argv)
                           "--aov-light %d: the scene has %d light(s)", a.aov_light,
                           scene.light_count);
     if (ok && a.probe && (a.probe_x >= scene.width || a.probe_y >= scene.height))
-        ok = lum_fail(&err, LUM_EXIT_BAD_INPUT, NULL, 0, 0, "--probe %d,%d is outside the %dx%d image",
-                      a.probe_x, a.probe_y, scene.width, scene.height);
+        ok = lum_fail(&err, LUM_EXIT_BAD_INPUT, NULL, 0, 0,
+                      "--probe %d,%d is outside the %dx%d image", a.probe_x, a.probe_y, scene.width,
+                      scene.height);
 
     lum_framebuffer fb = {0};
     lum_stats stats = {0};

@@ -14,8 +14,16 @@
  * vertex shader places at or behind the eye. */
 #define LUM_CLIP_W_MIN 1e-30f
 
-enum { PLANE_NEAR, PLANE_FAR, PLANE_W, PLANE_POS_X, PLANE_NEG_X, PLANE_POS_Y, PLANE_NEG_Y,
-       PLANE_COUNT };
+enum {
+    PLANE_NEAR,
+    PLANE_FAR,
+    PLANE_W,
+    PLANE_POS_X,
+    PLANE_NEG_X,
+    PLANE_POS_Y,
+    PLANE_NEG_Y,
+    PLANE_COUNT
+};
 
 lum_clip_planes lum_clip_planes_for_viewport(int width, int height, bool finite_far)
 {
@@ -84,8 +92,8 @@ static lum_clip_vertex intersect(int plane, const lum_clip_vertex *inside, doubl
     if (from_outside && !(r.position.w >= LUM_CLIP_W_MIN))
         r.position.w = LUM_CLIP_W_MIN;
     for (int k = 0; k < varying_count; k++)
-        r.varyings[k] = (float)(base->varyings[k] +
-                                t * ((double)other->varyings[k] - base->varyings[k]));
+        r.varyings[k] =
+            (float)(base->varyings[k] + t * ((double)other->varyings[k] - base->varyings[k]));
     for (int k = varying_count; k < LUM_MAX_VARYINGS; k++)
         r.varyings[k] = 0.0f;
     return r;
@@ -115,8 +123,7 @@ static int clip_polygon_to_plane(int plane, const lum_clip_planes *cp, const lum
 
 /* FLAT varyings are interpolated like the others; setup reads them from the provoking vertex. */
 int lum_clip_triangle(const lum_clip_vertex *const in[3], const lum_clip_planes *planes,
-                      int varying_count, lum_clip_vertex out[LUM_CLIP_MAX_VERTICES],
-                      bool *clipped)
+                      int varying_count, lum_clip_vertex out[LUM_CLIP_MAX_VERTICES], bool *clipped)
 {
     unsigned outside_all = ~0u, outside_any = 0u;
     for (int v = 0; v < 3; v++) {

@@ -13,8 +13,8 @@ const int LUM_COMPARE_OVER_STEPS[LUM_COMPARE_OVER_COUNT] = {0, 1, 2, 4};
 
 /* Everything the metrics need, summed over the pixels. */
 typedef struct {
-    uint64_t sum_abs;  /* sum over pixels and channels of |a - b| */
-    uint64_t sum_sq;   /* sum over pixels and channels of (a - b)^2 */
+    uint64_t sum_abs; /* sum over pixels and channels of |a - b| */
+    uint64_t sum_sq;  /* sum over pixels and channels of (a - b)^2 */
     int max_abs[3];
     long over[LUM_COMPARE_OVER_COUNT];
     long covered_a, covered_b, mismatch;
@@ -26,8 +26,7 @@ static bool is_background(const uint8_t *rgba, const uint8_t background[3])
 }
 
 /* Add one pixel pair (RGBA each; alpha not read) to the tallies. */
-static void tally_pixel(tally *t, const uint8_t *pa, const uint8_t *pb,
-                        const uint8_t background[3])
+static void tally_pixel(tally *t, const uint8_t *pa, const uint8_t *pb, const uint8_t background[3])
 {
     int largest = 0;
     for (int c = 0; c < 3; c++) {

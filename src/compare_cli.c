@@ -44,7 +44,7 @@ static const char COMPARE_USAGE[] =
 typedef struct {
     const char *path[2];
     const char *heatmap;
-    int threshold;           /* -1: none */
+    int threshold; /* -1: none */
     bool has_background;
     uint8_t background[3];
 } compare_args;
@@ -91,8 +91,7 @@ static bool parse_rgb(const char *s, uint8_t rgb[3])
 
 /* The options that take a value, in the order parse_compare_args tests them; then --help,
  * which is only there to be suggested. */
-static const char *const COMPARE_OPTIONS[] = {"--heatmap", "--threshold", "--background",
-                                              "--help"};
+static const char *const COMPARE_OPTIONS[] = {"--heatmap", "--threshold", "--background", "--help"};
 enum { VALUE_OPTIONS = 3, ALL_OPTIONS = sizeof COMPARE_OPTIONS / sizeof COMPARE_OPTIONS[0] };
 
 /* Returns -1 to go on, or the exit status. */
@@ -120,8 +119,10 @@ static int parse_compare_args(int argc, char **argv, compare_args *a)
         if (known < 0) {
             const char *near = lum_suggest(arg, COMPARE_OPTIONS, ALL_OPTIONS);
             if (near) {
-                fprintf(stderr, "lumina: unknown option '%s'; did you mean '%s'? (see lumina "
-                                "compare --help)\n", arg, near);
+                fprintf(stderr,
+                        "lumina: unknown option '%s'; did you mean '%s'? (see lumina "
+                        "compare --help)\n",
+                        arg, near);
                 return LUM_EXIT_BAD_INPUT;
             }
             return compare_usage_error("unknown option '%s'", arg);
@@ -208,8 +209,10 @@ static void print_result(FILE *out, const lum_compare_result *r)
     fprintf(out, "pixels covered (not background): A %ld, B %ld\n", r->covered_a, r->covered_b);
     long either = lum_compare_covered_either(r);
     if (either > 0)
-        fprintf(out, "coverage mismatch (covered in one, background in the other): %ld (%s of "
-                     "pixels covered in either)\n", r->coverage_mismatch,
+        fprintf(out,
+                "coverage mismatch (covered in one, background in the other): %ld (%s of "
+                "pixels covered in either)\n",
+                r->coverage_mismatch,
                 format_percent(pct, sizeof pct, r->coverage_mismatch, either));
     else
         fprintf(out, "coverage mismatch (covered in one, background in the other): 0 (no pixel "
@@ -276,9 +279,9 @@ int lum_command_compare(int argc, char **argv)
     lum_error err = {0};
     bool ok = load_image(a.path[0], &img[0], &err) && load_image(a.path[1], &img[1], &err);
     if (ok && (img[0].width != img[1].width || img[0].height != img[1].height))
-        ok = lum_fail(&err, LUM_EXIT_BAD_INPUT, NULL, 0, 0, "%s is %dx%d but %s is %dx%d",
-                      a.path[0], img[0].width, img[0].height, a.path[1], img[1].width,
-                      img[1].height);
+        ok =
+            lum_fail(&err, LUM_EXIT_BAD_INPUT, NULL, 0, 0, "%s is %dx%d but %s is %dx%d", a.path[0],
+                     img[0].width, img[0].height, a.path[1], img[1].width, img[1].height);
     status = ok ? compare_images(&a, img) : report_error(&err);
     free(img[0].rgba);
     free(img[1].rgba);

@@ -16,8 +16,8 @@
 /* Black, then the viridis colour map sampled at 7 evenly spaced points: lightness rises
  * monotonically from bin to bin, so the order survives greyscale and colour-blindness. */
 static const uint8_t HEAT_COLORS[LUM_HEAT_BINS][3] = {
-    {0, 0, 0},       {68, 1, 84},    {68, 58, 131},  {49, 104, 142},
-    {33, 144, 140},  {53, 183, 121}, {143, 215, 68}, {253, 231, 37},
+    {0, 0, 0},      {68, 1, 84},    {68, 58, 131},  {49, 104, 142},
+    {33, 144, 140}, {53, 183, 121}, {143, 215, 68}, {253, 231, 37},
 };
 static const char *const HEAT_LABELS[LUM_HEAT_BINS] = {"0",    "1",     "2-3",   "4-7",
                                                        "8-15", "16-31", "32-63", "64+"};

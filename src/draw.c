@@ -49,8 +49,7 @@ static void add_raster_stats(lum_stats *to, const lum_stats *from)
 
 static void draw_piece(lum_framebuffer *fb, const lum_draw_call *call, const lum_clip_vertex *a,
                        const lum_clip_vertex *b, const lum_clip_vertex *c, const float *provoking,
-                       int triangle_id, bool clipped, unsigned outline_edges,
-                       lum_stats *stats)
+                       int triangle_id, bool clipped, unsigned outline_edges, lum_stats *stats)
 {
     double t0 = now(call->measure_time);
     lum_setup_triangle t;
@@ -149,8 +148,8 @@ static void draw_immediate(lum_framebuffer *fb, const lum_draw_call *call,
  * bounded buffer (clip pieces get their vertices from a pool of the same lifetime); when
  * either fills up, or at the end, the buffer is binned and rasterized ("flushed"). */
 
-#define TILE 64                  /* pixels; a multiple of the raster's 8x8 blocks */
-#define PENDING_TRIANGLES 4096   /* set-up triangles between two flushes */
+#define TILE 64                /* pixels; a multiple of the raster's 8x8 blocks */
+#define PENDING_TRIANGLES 4096 /* set-up triangles between two flushes */
 #define PENDING_CLIP_VERTICES 4096
 
 typedef struct {
@@ -161,8 +160,8 @@ typedef struct {
     lum_clip_vertex *pool;
     int pool_count;
     int tiles_x, tiles_y;
-    int *tile_first;   /* tiles_x * tiles_y + 1 offsets into tile_tris */
-    int *tile_tris;    /* triangle numbers per tile, in submission order */
+    int *tile_first; /* tiles_x * tiles_y + 1 offsets into tile_tris */
+    int *tile_tris;  /* triangle numbers per tile, in submission order */
     int tile_tris_cap;
     atomic_int next_tile;
     lum_stats thread_stats[LUM_MAX_THREADS];
@@ -258,8 +257,8 @@ static void setup_pending(tiled_draw *d, const lum_clip_vertex *a, const lum_cli
     const lum_draw_call *call = d->call;
     double t0 = now(call->measure_time);
     lum_setup_triangle *t = &d->tris[d->tri_count];
-    lum_setup_result r = lum_setup(t, a, b, c, provoking, d->fb->width, d->fb->height,
-                                   call->raster, call->subpixel_bits, call->cull);
+    lum_setup_result r = lum_setup(t, a, b, c, provoking, d->fb->width, d->fb->height, call->raster,
+                                   call->subpixel_bits, call->cull);
     stats->seconds_setup += now(call->measure_time) - t0;
     if (r != LUM_SETUP_OK) {
         count_setup_result(r, stats);
@@ -324,8 +323,8 @@ static bool draw_tiled(lum_framebuffer *fb, const lum_draw_call *call,
         d->pool_count += n;
         for (int k = 1; k + 1 < n; k++) {
             stats->clip_triangles_out++;
-            setup_pending(d, &kept[0], &kept[k], &kept[k + 1], provoking, true,
-                          fan_outline(k, n), stats);
+            setup_pending(d, &kept[0], &kept[k], &kept[k + 1], provoking, true, fan_outline(k, n),
+                          stats);
         }
     }
     ok = ok && flush(d, stats);
@@ -344,8 +343,8 @@ static bool draw_tiled(lum_framebuffer *fb, const lum_draw_call *call,
 
 bool lum_draw(lum_framebuffer *fb, const lum_draw_call *call, lum_stats *stats, lum_error *err)
 {
-    lum_clip_vertex *shaded = malloc((size_t)(call->vertex_count > 0 ? call->vertex_count : 1) *
-                                     sizeof *shaded);
+    lum_clip_vertex *shaded =
+        malloc((size_t)(call->vertex_count > 0 ? call->vertex_count : 1) * sizeof *shaded);
     if (!shaded)
         return lum_fail_oom(err, NULL);
     double t0 = now(call->measure_time);

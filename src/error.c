@@ -5,8 +5,8 @@
 #include <stdio.h>
 #include <string.h>
 
-bool lum_fail(lum_error *err, int status, const char *file, int line, int column,
-              const char *fmt, ...)
+bool lum_fail(lum_error *err, int status, const char *file, int line, int column, const char *fmt,
+              ...)
 {
     if (!err)
         return false;

@@ -9,7 +9,7 @@
 #include "lumina/image.h"
 
 const char *const LUM_AOV_NAMES[LUM_AOV_COUNT] = {
-    "emission", "ambient", "diffuse", "specular", "attenuation", "spot",
+    "emission", "ambient", "diffuse",  "specular",  "attenuation", "spot",
     "normal",   "depth",   "overdraw", "triangles", "wireframe",
 };
 
@@ -21,8 +21,8 @@ const char *lum_aov_name(lum_aov aov)
 lum_vec4 lum_overdraw_color(int count)
 {
     static const lum_vec4 scale[] = {
-        {0, 0, 0, 1}, {0, 0.25f, 1, 1}, {0, 0.8f, 0, 1}, {1, 1, 0, 1}, {1, 0.5f, 0, 1},
-        {1, 0, 0, 1}, {1, 1, 1, 1},
+        {0, 0, 0, 1},    {0, 0.25f, 1, 1}, {0, 0.8f, 0, 1}, {1, 1, 0, 1},
+        {1, 0.5f, 0, 1}, {1, 0, 0, 1},     {1, 1, 1, 1},
     };
     int n = (int)(sizeof scale / sizeof scale[0]);
     return scale[count < 0 ? 0 : count >= n ? n - 1 : count];
@@ -32,12 +32,12 @@ lum_vec4 lum_overdraw_color(int count)
 
 typedef struct {
     int width, height;
-    int *overdraw;            /* fragments covered per pixel */
-    uint32_t *visible;        /* per pixel: 1 + the index of the visible triangle, 0 for none */
+    int *overdraw;     /* fragments covered per pixel */
+    uint32_t *visible; /* per pixel: 1 + the index of the visible triangle, 0 for none */
     int object_index;
-    uint32_t next_base;       /* first global triangle number of the current draw */
+    uint32_t next_base; /* first global triangle number of the current draw */
     uint32_t draw_base;
-    double *edges;            /* wireframe: x0 y0 z0 x1 y1 z1 per edge */
+    double *edges; /* wireframe: x0 y0 z0 x1 y1 z1 per edge */
     size_t edge_count, edge_capacity;
     bool out_of_memory;
 } observer;
@@ -50,8 +50,8 @@ static void before_draw(void *ctx, int object_index, const lum_draw_call *call)
     o->next_base += (uint32_t)call->triangle_count;
 }
 
-static void on_block(void *ctx, const lum_setup_triangle *t, const lum_program *p,
-                     int triangle_id, int bx, int by, uint64_t covered, uint64_t passed)
+static void on_block(void *ctx, const lum_setup_triangle *t, const lum_program *p, int triangle_id,
+                     int bx, int by, uint64_t covered, uint64_t passed)
 {
     (void)t;
     (void)p;
@@ -84,8 +84,12 @@ static void on_triangle(void *ctx, const lum_setup_triangle *t, int triangle_id)
             continue; /* a diagonal clipping added inside the triangle */
         int a = k, b = (k + 1) % 3;
         double *e = &o->edges[6 * o->edge_count++];
-        e[0] = t->wx[a]; e[1] = t->wy[a]; e[2] = t->z[a];
-        e[3] = t->wx[b]; e[4] = t->wy[b]; e[5] = t->z[b];
+        e[0] = t->wx[a];
+        e[1] = t->wy[a];
+        e[2] = t->z[a];
+        e[3] = t->wx[b];
+        e[4] = t->wy[b];
+        e[5] = t->z[b];
     }
 }
 
@@ -95,8 +99,8 @@ static lum_vec4 triangle_color(uint32_t id)
     uint32_t h = id * 2654435761u;
     h ^= h >> 15;
     float r = (float)(h & 0xff), g = (float)(h >> 8 & 0xff), b = (float)(h >> 16 & 0xff);
-    return (lum_vec4){0.2f + 0.8f * r / 255.0f, 0.2f + 0.8f * g / 255.0f,
-                      0.2f + 0.8f * b / 255.0f, 1};
+    return (lum_vec4){0.2f + 0.8f * r / 255.0f, 0.2f + 0.8f * g / 255.0f, 0.2f + 0.8f * b / 255.0f,
+                      1};
 }
 
 /* Draw the recorded edges over fb where they are not hidden: a point of an edge at screen
@@ -179,8 +183,8 @@ bool lum_aov_render(const lum_scene *scene, lum_aov aov, int light, uint8_t **rg
     size_t pixels = (size_t)scene->width * (size_t)scene->height;
     observer o = {.width = scene->width, .height = scene->height};
     lum_raster_hooks hooks = {.ctx = &o};
-    lum_render_request request = {.output = term_output(aov), .output_light = light,
-                                  .before_draw = before_draw, .ctx = &o};
+    lum_render_request request = {
+        .output = term_output(aov), .output_light = light, .before_draw = before_draw, .ctx = &o};
     if (aov == LUM_AOV_OVERDRAW || aov == LUM_AOV_TRIANGLES || aov == LUM_AOV_WIREFRAME) {
         request.hooks = &hooks;
         hooks.block = aov == LUM_AOV_WIREFRAME ? NULL : on_block;

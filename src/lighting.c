@@ -218,11 +218,11 @@ lum_light_terms lum_light_evaluate_terms(const lum_light_model *lm, const lum_li
         if (!has_normal || vec3_is_zero(lv))
             continue;
         float n_dot_l = lum_vec3_dot(n, lv);
-        t.diffuse = lum_vec3_add(t.diffuse,
-                                 lum_vec3_scale(lum_light_diffuse(n_dot_l, l, m), weight));
+        t.diffuse =
+            lum_vec3_add(t.diffuse, lum_vec3_scale(lum_light_diffuse(n_dot_l, l, m), weight));
         float factor = lum_specular_factor(lm, n, lv, v, m->shininess);
-        t.specular = lum_vec3_add(t.specular,
-                                  lum_vec3_scale(lum_light_specular(factor, l, m), weight));
+        t.specular =
+            lum_vec3_add(t.specular, lum_vec3_scale(lum_light_specular(factor, l, m), weight));
     }
     return t;
 }

@@ -45,9 +45,9 @@ void lum_light_batch_plan_init(lum_light_batch_plan *plan, const lum_light_model
         } else {
             b->point = lum_vec4_xyz(l->position);
             if (l->position.w != 1.0f)
-                b->point = lum_vec3_make(l->position.x / l->position.w,
-                                         l->position.y / l->position.w,
-                                         l->position.z / l->position.w);
+                b->point =
+                    lum_vec3_make(l->position.x / l->position.w, l->position.y / l->position.w,
+                                  l->position.z / l->position.w);
             /* kc + 0 d + 0 d^2 = kc exactly for every finite d. */
             b->constant_attenuation =
                 l->linear_attenuation == 0.0f && l->quadratic_attenuation == 0.0f;
@@ -93,8 +93,8 @@ static LUM_ALWAYS_INLINE void normalize_lanes(int n, const float *restrict x,
     }
 }
 
-static void fix_slow_lanes(int n, const int *slow, const float *x, const float *y,
-                           const float *z, float *ox, float *oy, float *oz)
+static void fix_slow_lanes(int n, const int *slow, const float *x, const float *y, const float *z,
+                           float *ox, float *oy, float *oz)
 {
     for (int i = 0; i < n; i++)
         if (slow[i]) {
@@ -105,8 +105,8 @@ static void fix_slow_lanes(int n, const int *slow, const float *x, const float *
         }
 }
 
-static LUM_ALWAYS_INLINE void normalize_batch(int n, const float *x, const float *y,
-                                              const float *z, float *ox, float *oy, float *oz)
+static LUM_ALWAYS_INLINE void normalize_batch(int n, const float *x, const float *y, const float *z,
+                                              float *ox, float *oy, float *oz)
 {
     int slow[LUM_LIGHT_BATCH] = {0}; /* written for i < n by normalize_lanes; zeroed for GCC */
     float length[LUM_LIGHT_BATCH];
@@ -133,10 +133,9 @@ typedef struct {
 
 /* L and the weight attenuation * spot of one point light at every fragment, as
  * lum_light_vector, lum_light_attenuation and lum_light_spot compute them. */
-static LUM_ALWAYS_INLINE void point_light_lanes(const lum_light_batch_light *b,
-                                                const lum_light *l, int n, const float *px,
-                                                const float *py, const float *pz,
-                                                batch_scratch *s)
+static LUM_ALWAYS_INLINE void point_light_lanes(const lum_light_batch_light *b, const lum_light *l,
+                                                int n, const float *px, const float *py,
+                                                const float *pz, batch_scratch *s)
 {
     float tx[LUM_LIGHT_BATCH], ty[LUM_LIGHT_BATCH], tz[LUM_LIGHT_BATCH];
     float distance[LUM_LIGHT_BATCH];
@@ -184,8 +183,7 @@ static LUM_ALWAYS_INLINE void point_light_lanes(const lum_light_batch_light *b,
 
 /* The specular cosine per fragment: N.H (Blinn) or R.V (Phong), as lum_specular_blinn and
  * lum_specular_phong compute them; the facing test zeroes it where N.L <= 0. */
-static LUM_ALWAYS_INLINE void specular_cosines(const lum_light_model *lm, int n,
-                                               batch_scratch *s)
+static LUM_ALWAYS_INLINE void specular_cosines(const lum_light_model *lm, int n, batch_scratch *s)
 {
     if (lm->specular_model == LUM_SPECULAR_BLINN) {
         float hx[LUM_LIGHT_BATCH], hy[LUM_LIGHT_BATCH], hz[LUM_LIGHT_BATCH];
@@ -233,7 +231,8 @@ static LUM_ALWAYS_INLINE void add_light(const lum_light_batch_plan *plan,
         }
     if (b->has_diffuse)
         for (int i = 0; i < n; i++) {
-            float f = lum_select(s->ndl[i] > 0.0f, s->ndl[i], 0.0f); /* fmaxf(ndl, 0), ndl not NaN */
+            float f =
+                lum_select(s->ndl[i] > 0.0f, s->ndl[i], 0.0f); /* fmaxf(ndl, 0), ndl not NaN */
             s->dr[i] += (b->diffuse.x * f) * s->lit[i];
             s->dg[i] += (b->diffuse.y * f) * s->lit[i];
             s->db[i] += (b->diffuse.z * f) * s->lit[i];

@@ -118,9 +118,15 @@ lum_mat4 lum_mat4_look_at(lum_vec3 eye, lum_vec3 target, lum_vec3 up)
     lum_vec3 s = lum_vec3_normalize(lum_vec3_cross(f, up));
     lum_vec3 u = lum_vec3_cross(s, f);
     lum_mat4 r = lum_mat4_identity();
-    r.m[0] = s.x; r.m[4] = s.y; r.m[8] = s.z;
-    r.m[1] = u.x; r.m[5] = u.y; r.m[9] = u.z;
-    r.m[2] = -f.x; r.m[6] = -f.y; r.m[10] = -f.z;
+    r.m[0] = s.x;
+    r.m[4] = s.y;
+    r.m[8] = s.z;
+    r.m[1] = u.x;
+    r.m[5] = u.y;
+    r.m[9] = u.z;
+    r.m[2] = -f.x;
+    r.m[6] = -f.y;
+    r.m[10] = -f.z;
     r.m[12] = -lum_vec3_dot(s, eye);
     r.m[13] = -lum_vec3_dot(u, eye);
     r.m[14] = lum_vec3_dot(f, eye);

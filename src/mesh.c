@@ -61,21 +61,20 @@ static bool check_positive(const char *shape, const char *name, float value, lum
 {
     if (isfinite(value) && value > 0.0f)
         return true;
-    return lum_fail(err, LUM_EXIT_BAD_INPUT, NULL, 0, 0,
-                    "%s: %s must be finite and > 0, got %g", shape, name, (double)value);
+    return lum_fail(err, LUM_EXIT_BAD_INPUT, NULL, 0, 0, "%s: %s must be finite and > 0, got %g",
+                    shape, name, (double)value);
 }
 
 static bool check_count(const char *shape, const char *name, int value, int min, lum_error *err)
 {
     if (value >= min && value <= LUM_MAX_TESSELLATION)
         return true;
-    return lum_fail(err, LUM_EXIT_BAD_INPUT, NULL, 0, 0, "%s: %s must be in %d..%d, got %d",
-                    shape, name, min, LUM_MAX_TESSELLATION, value);
+    return lum_fail(err, LUM_EXIT_BAD_INPUT, NULL, 0, 0, "%s: %s must be in %d..%d, got %d", shape,
+                    name, min, LUM_MAX_TESSELLATION, value);
 }
 
 /* The mesh limits, checked in 64 bits before anything is allocated. */
-static bool check_size(const char *shape, long long vertices, long long triangles,
-                       lum_error *err)
+static bool check_size(const char *shape, long long vertices, long long triangles, lum_error *err)
 {
     if (vertices > LUM_MAX_MESH_VERTICES)
         return lum_fail(err, LUM_EXIT_BAD_INPUT, NULL, 0, 0,
@@ -180,11 +179,11 @@ bool lum_mesh_sphere(lum_mesh *out, float radius, int parallels, int meridians, 
         return lum_fail(err, LUM_EXIT_BAD_INPUT, NULL, 0, 0, "sphere: unknown noise axis %d",
                         (int)axis);
     const long long columns = (long long)meridians + 1; /* the seam column is duplicated */
-    if (!check_size("sphere", ((long long)parallels + 1) * columns,
-                    2LL * parallels * meridians, err))
+    if (!check_size("sphere", ((long long)parallels + 1) * columns, 2LL * parallels * meridians,
+                    err))
         return false;
-    if (!lum_mesh_alloc(out, (parallels + 1) * (meridians + 1), 2 * parallels * meridians,
-                        false, err))
+    if (!lum_mesh_alloc(out, (parallels + 1) * (meridians + 1), 2 * parallels * meridians, false,
+                        err))
         return false;
 
     /* Vertex (i, j): theta = pi i / parallels from the +z pole, phi = 2 pi j / meridians,
@@ -236,8 +235,7 @@ bool lum_mesh_sphere(lum_mesh *out, float radius, int parallels, int meridians, 
  * v = phi, so sin u = cos theta and cos u = sin theta; the colour formula is the lab's,
  * written in its own u and v. The seam column j = meridians takes j = 0's v, as the
  * positions do, so the duplicated seam vertices carry identical colours. */
-bool lum_mesh_sphere_lab09_colors(lum_mesh *sphere, int parallels, int meridians,
-                                  lum_error *err)
+bool lum_mesh_sphere_lab09_colors(lum_mesh *sphere, int parallels, int meridians, lum_error *err)
 {
     if (!check_count("sphere", "parallels", parallels, 2, err) ||
         !check_count("sphere", "meridians", meridians, 3, err))

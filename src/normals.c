@@ -103,8 +103,8 @@ bool lum_mesh_with_face_normals(const lum_mesh *in, lum_mesh *out, lum_error *er
     }
     for (int t = 0; t < in->triangle_count; t++) {
         const uint32_t *idx = &in->indices[3 * t];
-        const lum_vec3 n = lum_face_normal(in->positions[idx[0]], in->positions[idx[1]],
-                                           in->positions[idx[2]]);
+        const lum_vec3 n =
+            lum_face_normal(in->positions[idx[0]], in->positions[idx[1]], in->positions[idx[2]]);
         for (int k = 0; k < 3; k++) {
             const int v = 3 * t + k;
             m.positions[v] = in->positions[idx[k]];

@@ -42,11 +42,11 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#define OBJ_LINE_MAX 65536         /* bytes in one line, without its newline */
-#define OBJ_FILE_MAX (1LL << 30)   /* 1 GiB */
-#define OBJ_CHUNK 65536            /* fread granularity */
+#define OBJ_LINE_MAX 65536       /* bytes in one line, without its newline */
+#define OBJ_FILE_MAX (1LL << 30) /* 1 GiB */
+#define OBJ_CHUNK 65536          /* fread granularity */
 #define OBJ_MAX_MATERIALS 65536
-#define OBJ_MAX_LIBRARIES 256      /* distinct mtllib files */
+#define OBJ_MAX_LIBRARIES 256 /* distinct mtllib files */
 #define OBJ_PATH_MAX 4096
 
 /* ---- reading lines ---- */
@@ -283,8 +283,8 @@ static bool parse_float(const reader *r, const token *t, float *out, lum_error *
 
 /* Up to `max` numbers from the rest of the line; a further token is an error at that token.
  * Returns how many were read, or -1 on error. */
-static int parse_numbers(cursor *c, const reader *r, const token *keyword, float *values,
-                         int max, lum_error *err)
+static int parse_numbers(cursor *c, const reader *r, const token *keyword, float *values, int max,
+                         lum_error *err)
 {
     int n = 0;
     token t;
@@ -328,8 +328,7 @@ static bool resolve_index(const reader *r, const char *text, int column, index_k
     if (*p != '\0')
         return fail_at(err, r, column, "malformed %s index '%s'", kind.name, quote(text).text);
     if (k == 0)
-        return fail_at(err, r, column, "%s index 0 is invalid (OBJ indices start at 1)",
-                       kind.name);
+        return fail_at(err, r, column, "%s index 0 is invalid (OBJ indices start at 1)", kind.name);
     const long long resolved = negative ? count - k : k - 1;
     if (resolved < 0 || resolved >= count)
         return fail_at(err, r, column, "%s index %s out of range: %lld %s defined so far",
@@ -364,8 +363,8 @@ typedef struct {
 typedef struct {
     const char *path; /* the OBJ as given */
 
-    lum_vec3 *positions; /* v */
-    lum_vec4 *colors;    /* NULL until the first v with a colour */
+    lum_vec3 *positions;      /* v */
+    lum_vec4 *colors;         /* NULL until the first v with a colour */
     int32_t *position_vertex; /* the head vertex of each position, -1 before its first use */
     int position_count, position_cap;
     lum_vec3 *normals; /* vn, normalized */
@@ -428,8 +427,7 @@ static void *resize(void *p, int count, size_t size)
 static const lum_vec4 WHITE = {1.0f, 1.0f, 1.0f, 1.0f};
 
 /* v x y z [w] | v x y z r g b */
-static bool parse_vertex(obj_state *s, const reader *r, cursor *c, const token *kw,
-                         lum_error *err)
+static bool parse_vertex(obj_state *s, const reader *r, cursor *c, const token *kw, lum_error *err)
 {
     float x[6];
     const int n = parse_numbers(c, r, kw, x, 6, err);
@@ -476,8 +474,7 @@ static bool parse_vertex(obj_state *s, const reader *r, cursor *c, const token *
 }
 
 /* vn x y z */
-static bool parse_normal(obj_state *s, const reader *r, cursor *c, const token *kw,
-                         lum_error *err)
+static bool parse_normal(obj_state *s, const reader *r, cursor *c, const token *kw, lum_error *err)
 {
     float x[3];
     const int n = parse_numbers(c, r, kw, x, 3, err);
@@ -663,8 +660,7 @@ static bool parse_face_corner(const obj_state *s, const reader *r, const token *
 }
 
 /* f c0 c1 c2 ... cn: the fan (c0, c1, c2), (c0, c2, c3), ..., (c0, cn-1, cn). */
-static bool parse_face(obj_state *s, const reader *r, cursor *c, const token *kw,
-                       lum_error *err)
+static bool parse_face(obj_state *s, const reader *r, cursor *c, const token *kw, lum_error *err)
 {
     uint32_t first = 0, previous = 0;
     int corners = 0;
@@ -685,8 +681,8 @@ static bool parse_face(obj_state *s, const reader *r, cursor *c, const token *kw
         corners++;
     }
     if (corners < 3)
-        return fail_at(err, r, kw->column, "face has %d corner%s; a face needs at least 3",
-                       corners, corners == 1 ? "" : "s");
+        return fail_at(err, r, kw->column, "face has %d corner%s; a face needs at least 3", corners,
+                       corners == 1 ? "" : "s");
     return true;
 }
 
@@ -706,8 +702,7 @@ static uint32_t name_slot(const obj_state *s, const char *name)
 {
     const uint32_t mask = s->names.capacity - 1;
     uint32_t h = hash_name(name) & mask;
-    while (s->names.slots[h] != 0 &&
-           strcmp(s->materials[s->names.slots[h] - 1].name, name) != 0)
+    while (s->names.slots[h] != 0 && strcmp(s->materials[s->names.slots[h] - 1].name, name) != 0)
         h = (h + 1) & mask;
     return h;
 }
@@ -787,8 +782,8 @@ static bool parse_mtl_color(const reader *r, cursor *c, const token *kw, lum_vec
         return false;
     for (int i = 0; i < n && i < 3; i++)
         if (fabsf(x[i]) > LUM_COLOR_MAX)
-            return fail_at(err, r, kw->column, "'%s' colour component %g is beyond +-%g",
-                           kw->text, (double)x[i], (double)LUM_COLOR_MAX);
+            return fail_at(err, r, kw->column, "'%s' colour component %g is beyond +-%g", kw->text,
+                           (double)x[i], (double)LUM_COLOR_MAX);
     if (n == 1)
         *out = lum_vec3_splat(x[0]);
     else if (n == 3)
@@ -810,12 +805,11 @@ static bool parse_mtl_scalar(const reader *r, cursor *c, const token *kw, float 
     if (!parse_float(r, &t, &x, err))
         return false;
     if (x < min || x > max)
-        return fail_at(err, r, t.column, "'%s' must be in [%g, %g], got %s", kw->text,
-                       (double)min, (double)max, quote(t.text).text);
+        return fail_at(err, r, t.column, "'%s' must be in [%g, %g], got %s", kw->text, (double)min,
+                       (double)max, quote(t.text).text);
     token extra;
     if (next_token(c, &extra))
-        return fail_at(err, r, extra.column, "too many numbers after '%s' (at most 1)",
-                       kw->text);
+        return fail_at(err, r, extra.column, "too many numbers after '%s' (at most 1)", kw->text);
     *out = x;
     return true;
 }
@@ -887,8 +881,7 @@ static bool resolve_library_path(const char *obj_path, const char *name, char *o
 }
 
 /* mtllib FILE...: each file loaded once, in order. */
-static bool parse_mtllib(obj_state *s, const reader *r, cursor *c, const token *kw,
-                         lum_error *err)
+static bool parse_mtllib(obj_state *s, const reader *r, cursor *c, const token *kw, lum_error *err)
 {
     token t;
     int files = 0;
@@ -933,8 +926,7 @@ static bool parse_mtllib(obj_state *s, const reader *r, cursor *c, const token *
 }
 
 /* usemtl NAME: the following faces use that (already loaded) material. */
-static bool parse_usemtl(obj_state *s, const reader *r, cursor *c, const token *kw,
-                         lum_error *err)
+static bool parse_usemtl(obj_state *s, const reader *r, cursor *c, const token *kw, lum_error *err)
 {
     token name;
     if (!next_token(c, &name))
@@ -994,8 +986,7 @@ static bool parse_obj_file(obj_state *s, lum_error *err)
 {
     FILE *fp = fopen(s->path, "rb");
     if (!fp)
-        return lum_fail(err, LUM_EXIT_BAD_INPUT, s->path, 0, 0, "cannot open: %s",
-                        strerror(errno));
+        return lum_fail(err, LUM_EXIT_BAD_INPUT, s->path, 0, 0, "cannot open: %s", strerror(errno));
     reader r;
     return reader_init(&r, fp, s->path, err) && parse_obj_lines(s, &r, err);
 }
@@ -1080,9 +1071,9 @@ static bool obj_load(const char *path, const char *text, size_t length, lum_mesh
     s.all_normals = true;
     s.current_material = -1;
     reader r;
-    const bool parsed = text ? reader_init_memory(&r, text, length, path, err) &&
-                                   parse_obj_lines(&s, &r, err)
-                             : parse_obj_file(&s, err);
+    const bool parsed =
+        text ? reader_init_memory(&r, text, length, path, err) && parse_obj_lines(&s, &r, err)
+             : parse_obj_file(&s, err);
     const bool ok = parsed && build_mesh(&s, out, err);
     if (ok) {
         if (material_count)

@@ -120,7 +120,7 @@ bool lum_png_write(const char *path, int width, int height, const uint8_t *rgba,
     for (size_t i = 0; i < (size_t)width * (size_t)height; i++)
         memcpy(&packed[i * (size_t)channels], &rgba[i * 4], (size_t)channels);
     packed_image img = {width, height, channels == 4 ? PNG_COLOR_TYPE_RGBA : PNG_COLOR_TYPE_RGB,
-                        8, packed, row_bytes};
+                        8,     packed, row_bytes};
     bool ok = write_png_atomically(path, &img, err);
     free(packed);
     return ok;
@@ -149,8 +149,7 @@ bool lum_png_read(const char *path, int *width, int *height, uint8_t **rgba, lum
     memset(&image, 0, sizeof image);
     image.version = PNG_IMAGE_VERSION;
     if (!png_image_begin_read_from_file(&image, path))
-        return lum_fail(err, LUM_EXIT_BAD_INPUT, path, 0, 0, "cannot read PNG: %s",
-                        image.message);
+        return lum_fail(err, LUM_EXIT_BAD_INPUT, path, 0, 0, "cannot read PNG: %s", image.message);
     image.format = PNG_FORMAT_RGBA;
     size_t size = PNG_IMAGE_SIZE(image);
     uint8_t *buf = malloc(size);
@@ -160,8 +159,7 @@ bool lum_png_read(const char *path, int *width, int *height, uint8_t **rgba, lum
     }
     if (!png_image_finish_read(&image, NULL, buf, 0, NULL)) {
         free(buf);
-        return lum_fail(err, LUM_EXIT_BAD_INPUT, path, 0, 0, "cannot read PNG: %s",
-                        image.message);
+        return lum_fail(err, LUM_EXIT_BAD_INPUT, path, 0, 0, "cannot read PNG: %s", image.message);
     }
     *width = (int)image.width;
     *height = (int)image.height;

@@ -61,8 +61,8 @@ static void on_block(void *ctx, const lum_setup_triangle *t, const lum_program *
     p->clipped = t->clipped;
     for (int k = 0; k < 3; k++)
         memcpy(p->piece_varyings[k], t->varyings[k], sizeof p->piece_varyings[k]);
-    p->depth = lum_depth_sum(p->lambda[0] * t->z[0], p->lambda[1] * t->z[1],
-                             p->lambda[2] * t->z[2]);
+    p->depth =
+        lum_depth_sum(p->lambda[0] * t->z[0], p->lambda[1] * t->z[1], p->lambda[2] * t->z[2]);
     p->varying_count = prog->varying_count;
     lum_raster_interpolate(t, prog, p->lambda, p->varyings);
     p->uniforms = *(const lum_lighting_uniforms *)prog->uniforms;
@@ -84,7 +84,8 @@ static lum_vec3 print_equation(FILE *out, const char *indent, const lum_lighting
 {
     const lum_light_model *lm = &u->light_model;
     lum_vec3 n = lum_vec3_normalize(n_in);
-    fprintf(out, "%s", indent); put3(out, "p (eye space)", p);
+    fprintf(out, "%s", indent);
+    put3(out, "p (eye space)", p);
     fprintf(out, "%s", indent);
     fprintf(out, "N = normalize(%.6f, %.6f, %.6f) (length %.6f) = (%.6f, %.6f, %.6f)\n", n_in.x,
             n_in.y, n_in.z, lum_vec3_length(n_in), n.x, n.y, n.z);
@@ -93,7 +94,8 @@ static lum_vec3 print_equation(FILE *out, const char *indent, const lum_lighting
             lm->local_viewer ? "normalize(-p) (local viewer)" : "(0, 0, 1) (infinite viewer)", v.x,
             v.y, v.z);
     lum_light_terms t = lum_light_evaluate_terms(lm, u->lights, u->light_count, m, p, n_in);
-    fprintf(out, "%s", indent); put3(out, "emission = e_m", lum_light_emission(m));
+    fprintf(out, "%s", indent);
+    put3(out, "emission = e_m", lum_light_emission(m));
     fprintf(out, "%s", indent);
     put3(out, "global ambient = a_lm * a_m", lum_light_global_ambient(lm, m));
     for (int i = 0; i < u->light_count; i++) {
@@ -102,7 +104,7 @@ static lum_vec3 print_equation(FILE *out, const char *indent, const lum_lighting
         lum_vec3 L = lum_light_vector(l, p, &d);
         float att = lum_light_attenuation(l, d), spot = lum_light_spot(l, L);
         float n_dot_l = lum_vec3_dot(n, L);
-        const char *kind = l->position.w == 0.0f ? "directional, towards"
+        const char *kind = l->position.w == 0.0f          ? "directional, towards"
                            : l->spot_cutoff_deg == 180.0f ? "point light at"
                                                           : "spot light at";
         fprintf(out, "%slight %d: %s (%.4f, %.4f, %.4f) in eye space\n", indent, i, kind,
@@ -113,8 +115,7 @@ static lum_vec3 print_equation(FILE *out, const char *indent, const lum_lighting
         fprintf(out, ", N.L = %.6f\n", n_dot_l);
         if (l->position.w != 0.0f)
             fprintf(out, "%s  attenuation = 1 / (%g + %g d + %g d^2) = %.6f\n", indent,
-                    l->constant_attenuation, l->linear_attenuation, l->quadratic_attenuation,
-                    att);
+                    l->constant_attenuation, l->linear_attenuation, l->quadratic_attenuation, att);
         if (l->spot_cutoff_deg == 180.0f)
             fprintf(out, "%s  spot = 1 (cutoff 180: not a spot light)\n", indent);
         else
@@ -124,8 +125,8 @@ static lum_vec3 print_equation(FILE *out, const char *indent, const lum_lighting
         lum_vec3 amb = lum_light_ambient(l, m), dif = lum_light_diffuse(n_dot_l, l, m);
         if (lm->specular_model == LUM_SPECULAR_BLINN) {
             lum_vec3 h = lum_vec3_normalize(lum_vec3_add(L, v));
-            fprintf(out, "%s  H = normalize(L + V) = (%.6f, %.6f, %.6f), N.H = %.6f\n", indent,
-                    h.x, h.y, h.z, lum_vec3_dot(n, h));
+            fprintf(out, "%s  H = normalize(L + V) = (%.6f, %.6f, %.6f), N.H = %.6f\n", indent, h.x,
+                    h.y, h.z, lum_vec3_dot(n, h));
         } else {
             lum_vec3 r = lum_vec3_sub(lum_vec3_scale(n, 2.0f * n_dot_l), L);
             fprintf(out, "%s  R = 2 (N.L) N - L = (%.6f, %.6f, %.6f), R.V = %.6f\n", indent, r.x,
@@ -138,19 +139,27 @@ static lum_vec3 print_equation(FILE *out, const char *indent, const lum_lighting
                 lm->specular_model == LUM_SPECULAR_BLINN ? "max(N.H, 0)" : "max(R.V, 0)",
                 m->shininess, lm->specular_facing ? " (0 where N.L <= 0)" : "", f);
         lum_vec3 spe = lum_light_specular(f, l, m);
-        fprintf(out, "%s  ", indent); put3(out, "ambient = a_l * a_m", amb);
-        fprintf(out, "%s  ", indent); put3(out, "diffuse = max(N.L, 0) d_l * d_m", dif);
-        fprintf(out, "%s  ", indent); put3(out, "specular = factor s_l * s_m", spe);
+        fprintf(out, "%s  ", indent);
+        put3(out, "ambient = a_l * a_m", amb);
+        fprintf(out, "%s  ", indent);
+        put3(out, "diffuse = max(N.L, 0) d_l * d_m", dif);
+        fprintf(out, "%s  ", indent);
+        put3(out, "specular = factor s_l * s_m", spe);
         fprintf(out, "%s  ", indent);
         put3(out, "contribution = attenuation spot (ambient + diffuse + specular)",
              lum_vec3_scale(lum_vec3_add(lum_vec3_add(amb, dif), spe), att * spot));
     }
     lum_vec3 sum = lum_light_terms_sum(&t);
-    fprintf(out, "%s", indent); put3(out, "terms: emission", t.emission);
-    fprintf(out, "%s", indent); put3(out, "       ambient (global + lights)", t.ambient);
-    fprintf(out, "%s", indent); put3(out, "       diffuse", t.diffuse);
-    fprintf(out, "%s", indent); put3(out, "       specular", t.specular);
-    fprintf(out, "%s", indent); put3(out, "sum", sum);
+    fprintf(out, "%s", indent);
+    put3(out, "terms: emission", t.emission);
+    fprintf(out, "%s", indent);
+    put3(out, "       ambient (global + lights)", t.ambient);
+    fprintf(out, "%s", indent);
+    put3(out, "       diffuse", t.diffuse);
+    fprintf(out, "%s", indent);
+    put3(out, "       specular", t.specular);
+    fprintf(out, "%s", indent);
+    put3(out, "sum", sum);
     return sum;
 }
 
@@ -168,24 +177,23 @@ static void print_probe(FILE *out, const probe *p, const lum_scene *scene,
                         const lum_framebuffer *fb)
 {
     const uint8_t *px = &fb->rgba[((size_t)p->y * fb->width + p->x) * 4];
-    fprintf(out, "probe pixel (%d, %d): centre (%.1f, %.1f) in window space (y down)\n", p->x,
-            p->y, p->x + 0.5, p->y + 0.5);
+    fprintf(out, "probe pixel (%d, %d): centre (%.1f, %.1f) in window space (y down)\n", p->x, p->y,
+            p->x + 0.5, p->y + 0.5);
     if (!p->found) {
         fprintf(out, "  no fragment: the background (%d, %d, %d)\n", px[0], px[1], px[2]);
         return;
     }
     static const char *const shading[] = {"flat", "gouraud", "phong"};
     lum_shading mode = scene->options.shading;
-    fprintf(out, "covered by object %d (line %d of %s), triangle %d; shading %s\n",
-            p->found_object, scene->objects[p->found_object].line, scene->source,
-            p->triangle_id, shading[mode]);
+    fprintf(out, "covered by object %d (line %d of %s), triangle %d; shading %s\n", p->found_object,
+            scene->objects[p->found_object].line, scene->source, p->triangle_id, shading[mode]);
     for (int k = 0; k < 3; k++)
         fprintf(out, "  window vertex %d: (%.4f, %.4f), z/w = %.6f, 1/w = %.6g\n", k, p->wx[k],
                 p->wy[k], p->z[k], p->inv_w[k]);
-    fprintf(out, "  barycentric weights lambda = (%.6f, %.6f, %.6f) (screen space)\n",
-            p->lambda[0], p->lambda[1], p->lambda[2]);
-    fprintf(out, "  perspective-correct mu_k = lambda_k/w_k / sum = (%.6f, %.6f, %.6f)\n",
-            p->mu[0], p->mu[1], p->mu[2]);
+    fprintf(out, "  barycentric weights lambda = (%.6f, %.6f, %.6f) (screen space)\n", p->lambda[0],
+            p->lambda[1], p->lambda[2]);
+    fprintf(out, "  perspective-correct mu_k = lambda_k/w_k / sum = (%.6f, %.6f, %.6f)\n", p->mu[0],
+            p->mu[1], p->mu[2]);
     fprintf(out, "  depth z = sum lambda_k z_k = %.6f (stored %.6f)\n", p->depth,
             fb->depth[(size_t)p->y * fb->width + p->x]);
 
@@ -215,7 +223,8 @@ static void print_probe(FILE *out, const probe *p, const lum_scene *scene,
                                         lum_mat4_mul_point(&u->transform.modelview, c->position),
                                         lum_mat3_mul_vec3(&u->transform.normal_matrix, c->normal));
             lit[k] = (lum_vec3){clamp01(s.x), clamp01(s.y), clamp01(s.z)};
-            fprintf(out, "  "); put3(out, "clamped at the vertex", lit[k]);
+            fprintf(out, "  ");
+            put3(out, "clamped at the vertex", lit[k]);
         }
         if (p->clipped)
             fprintf(out, "the triangle was clipped: the window vertices above belong to a piece "
@@ -232,7 +241,8 @@ static void print_probe(FILE *out, const probe *p, const lum_scene *scene,
             fprintf(out, "gouraud: the window vertices' colours interpolated with mu\n");
         const float *c = &p->varyings[LUM_LIT_VARYING_COLOR];
         color = (lum_vec3){c[0], c[1], c[2]};
-        fprintf(out, "  "); put3(out, "interpolated colour", color);
+        fprintf(out, "  ");
+        put3(out, "interpolated colour", color);
     }
     lum_vec3 clamped = {clamp01(color.x), clamp01(color.y), clamp01(color.z)};
     put3(out, "clamped", clamped);
@@ -249,8 +259,8 @@ bool lum_probe_pixel(const lum_scene *scene, int x, int y, FILE *out, lum_error 
                         scene->height);
     probe p = {.x = x, .y = y};
     lum_raster_hooks hooks = {.ctx = &p, .block = on_block};
-    lum_render_request request = {.output = LUM_OUTPUT_COLOR, .hooks = &hooks,
-                                  .before_draw = before_draw, .ctx = &p};
+    lum_render_request request = {
+        .output = LUM_OUTPUT_COLOR, .hooks = &hooks, .before_draw = before_draw, .ctx = &p};
     lum_framebuffer fb;
     bool ok = lum_render_scene_with(scene, &request, &fb, NULL, err);
     if (ok)

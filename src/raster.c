@@ -109,8 +109,7 @@ void lum_raster_barycentrics(const lum_setup_triangle *t, int x, int y, float la
 
 /* mu_k = lambda_k q_k / sum_j lambda_j q_j with q_k = 1 / w_k, so that sum mu_k v_k is the
  * perspective-correct value of a varying (GL 2.1 eq. 3.8). */
-void lum_raster_perspective_weights(const lum_setup_triangle *t, const float lambda[3],
-                                    float mu[3])
+void lum_raster_perspective_weights(const lum_setup_triangle *t, const float lambda[3], float mu[3])
 {
     float w0 = lambda[0] * t->inv_w[0], w1 = lambda[1] * t->inv_w[1], w2 = lambda[2] * t->inv_w[2];
     float inv_q = 1.0f / (w0 + w1 + w2);
@@ -330,8 +329,7 @@ void lum_raster_triangle(lum_framebuffer *fb, const lum_setup_triangle *t, const
     stats->triangles_rasterized++;
     if (hooks && hooks->triangle)
         hooks->triangle(hooks->ctx, t, triangle_id);
-    raster_blocks(fb, t, p, depth, triangle_id, hooks, 0, 0, fb->width - 1, fb->height - 1,
-                  stats);
+    raster_blocks(fb, t, p, depth, triangle_id, hooks, 0, 0, fb->width - 1, fb->height - 1, stats);
 }
 
 void lum_raster_triangle_in_tile(lum_framebuffer *fb, const lum_setup_triangle *t,

@@ -22,8 +22,12 @@ enum { BAND_ROWS = 16 };
 
 /* ---- double-precision matrices (column-major, column vectors, as math.h) ---- */
 
-typedef struct { double m[16]; } dmat4;
-typedef struct { double x, y, z, w; } dvec4;
+typedef struct {
+    double m[16];
+} dmat4;
+typedef struct {
+    double x, y, z, w;
+} dvec4;
 
 static dmat4 dmat4_from(const lum_mat4 *a)
 {
@@ -55,10 +59,22 @@ static dvec4 dmat4_apply(const dmat4 *m, dvec4 v)
                    a[3] * v.x + a[7] * v.y + a[11] * v.z + a[15] * v.w};
 }
 
-static dvec4 point4(lum_dvec3 p) { return (dvec4){p.x, p.y, p.z, 1.0}; }
-static dvec4 direction4(lum_dvec3 d) { return (dvec4){d.x, d.y, d.z, 0.0}; }
-static lum_dvec3 dvec3_from(lum_vec3 v) { return (lum_dvec3){v.x, v.y, v.z}; }
-static lum_vec3 vec3_from(lum_dvec3 v) { return (lum_vec3){(float)v.x, (float)v.y, (float)v.z}; }
+static dvec4 point4(lum_dvec3 p)
+{
+    return (dvec4){p.x, p.y, p.z, 1.0};
+}
+static dvec4 direction4(lum_dvec3 d)
+{
+    return (dvec4){d.x, d.y, d.z, 0.0};
+}
+static lum_dvec3 dvec3_from(lum_vec3 v)
+{
+    return (lum_dvec3){v.x, v.y, v.z};
+}
+static lum_vec3 vec3_from(lum_dvec3 v)
+{
+    return (lum_vec3){(float)v.x, (float)v.y, (float)v.z};
+}
 
 /* v / |v| in double, or the zero vector when v is zero or not finite (as lum_vec3_normalize;
  * done here before the cast to float, so a tiny face's cross product does not underflow). */
@@ -75,7 +91,7 @@ static lum_dvec3 dvec3_normalize(lum_dvec3 v)
  * False when M is singular (or not finite): the object then has no exact ray. */
 static bool dmat4_inverse(const dmat4 *m, dmat4 *out)
 {
-#define A(r, c) (m->m[(c) * 4 + (r)])
+#define A(r, c) (m->m[(c)*4 + (r)])
     double s0 = A(0, 0) * A(1, 1) - A(1, 0) * A(0, 1), s1 = A(0, 0) * A(1, 2) - A(1, 0) * A(0, 2);
     double s2 = A(0, 0) * A(1, 3) - A(1, 0) * A(0, 3), s3 = A(0, 1) * A(1, 2) - A(1, 1) * A(0, 2);
     double s4 = A(0, 1) * A(1, 3) - A(1, 1) * A(0, 3), s5 = A(0, 2) * A(1, 3) - A(1, 2) * A(0, 3);
@@ -106,7 +122,7 @@ static bool dmat4_inverse(const dmat4 *m, dmat4 *out)
  * the identity when singular, as lum_mat4_normal_matrix. */
 static void normal_matrix(const dmat4 *mv, double n[3][3])
 {
-#define A(r, c) (mv->m[(c) * 4 + (r)])
+#define A(r, c) (mv->m[(c)*4 + (r)])
     double cof[3][3];
     for (int r = 0; r < 3; r++)
         for (int c = 0; c < 3; c++) {
@@ -137,9 +153,9 @@ typedef struct {
     shape_kind shape;
     dmat4 modelview, clip, clip_inverse; /* object -> eye, object -> clip, clip -> object */
     bool has_inverse;
-    double normals[3][3];                /* object -> eye for normals */
-    lum_material material;               /* the object's own, or OpenGL's default */
-    bool lab09_colors;                   /* analytic sphere: lum_reference_lab09_color */
+    double normals[3][3];  /* object -> eye for normals */
+    lum_material material; /* the object's own, or OpenGL's default */
+    bool lab09_colors;     /* analytic sphere: lum_reference_lab09_color */
     /* SHAPE_MESH: the mesh, its OBJ materials, and per vertex its clip and eye position and
      * its unit eye-space normal */
     lum_mesh mesh;
@@ -149,7 +165,9 @@ typedef struct {
     lum_dvec3 *eye_pos, *eye_normal;
 } ref_object;
 
-typedef struct { int x0, y0, x1, y1; } pixel_box; /* inclusive */
+typedef struct {
+    int x0, y0, x1, y1;
+} pixel_box; /* inclusive */
 
 /* A primitive binned into a band: one triangle of a mesh, or a whole analytic shape. */
 typedef struct {
@@ -205,8 +223,7 @@ static bool prepare_vertices(ref_object *r, lum_error *err)
         dvec4 e = dmat4_apply(&r->modelview, p);
         r->eye_pos[v] = (lum_dvec3){e.x, e.y, e.z};
         r->clip_pos[v] = dmat4_apply(&r->clip, p);
-        r->eye_normal[v] =
-            dvec3_normalize(mat3_apply(r->normals, dvec3_from(r->mesh.normals[v])));
+        r->eye_normal[v] = dvec3_normalize(mat3_apply(r->normals, dvec3_from(r->mesh.normals[v])));
     }
     return true;
 }
@@ -221,8 +238,8 @@ static bool prepare_object(const reference_frame *f, const lum_scene_object *o, 
     r->clip = dmat4_mul(projection, &r->modelview);
     r->has_inverse = dmat4_inverse(&r->clip, &r->clip_inverse);
     normal_matrix(&r->modelview, r->normals);
-    r->material = o->material >= 0 ? f->scene->materials[o->material].material
-                                   : lum_material_default();
+    r->material =
+        o->material >= 0 ? f->scene->materials[o->material].material : lum_material_default();
     r->shape = analytic ? analytic_shape(o) : SHAPE_MESH;
     r->lab09_colors = o->kind == LUM_OBJECT_SPHERE && o->colors == LUM_SPHERE_COLORS_LAB09_3;
     if (r->shape != SHAPE_MESH)
@@ -317,9 +334,9 @@ static bool primitive_box(const reference_frame *f, const ref_object *r, int tri
         lum_dvec3 lo, hi;
         shape_bounds(r, &lo, &hi);
         for (int c = 0; c < 8; c++)
-            p[n++] = dmat4_apply(&r->clip, point4(lum_dvec3_make(c & 1 ? hi.x : lo.x,
-                                                                 c & 2 ? hi.y : lo.y,
-                                                                 c & 4 ? hi.z : lo.z)));
+            p[n++] = dmat4_apply(&r->clip,
+                                 point4(lum_dvec3_make(c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y,
+                                                       c & 4 ? hi.z : lo.z)));
     } else {
         const uint32_t *idx = r->mesh.indices + 3 * (size_t)triangle;
         for (int k = 0; k < 3; k++) {
@@ -373,9 +390,9 @@ static bool bin_primitives(reference_frame *f, lum_error *err)
 
 /* The nearest surface found so far at one sample. */
 typedef struct {
-    double depth;     /* window z/w; INFINITY while nothing covers the sample */
+    double depth; /* window z/w; INFINITY while nothing covers the sample */
     int object, triangle;
-    double weights[3]; /* triangle: the perspective-correct barycentric weights */
+    double weights[3];       /* triangle: the perspective-correct barycentric weights */
     lum_dvec3 point, normal; /* analytic: object-space point and outward normal */
 } sample_hit;
 
@@ -479,8 +496,7 @@ static void analytic_sample(const reference_frame *f, int object, double x, doub
     if (!sample_ray(r, x, y, &origin, &dir))
         return;
     lum_reference_hit hits[LUM_REFERENCE_MAX_HITS];
-    int n = r->shape == SHAPE_SPHERE
-                ? lum_reference_sphere_hits(o->radius, origin, dir, hits)
+    int n = r->shape == SHAPE_SPHERE ? lum_reference_sphere_hits(o->radius, origin, dir, hits)
             : r->shape == SHAPE_CYLINDER
                 ? lum_reference_cylinder_hits(o->radius, o->height, o->caps, origin, dir, hits)
                 : lum_reference_square_hits(o->size, origin, dir, hits);
@@ -498,8 +514,8 @@ static void analytic_sample(const reference_frame *f, int object, double x, doub
             if ((cull == LUM_CULL_BACK && !front) || (cull == LUM_CULL_FRONT && front))
                 continue;
         }
-        *hit = (sample_hit){.depth = depth, .object = object, .triangle = -1, .point = p,
-                            .normal = hits[k].normal};
+        *hit = (sample_hit){
+            .depth = depth, .object = object, .triangle = -1, .point = p, .normal = hits[k].normal};
     }
 }
 
@@ -525,9 +541,9 @@ static void rasterize_primitive(const reference_frame *f, const primitive *item,
                 continue;
             }
             double depth, weights[3];
-            if (triangle_sample(&ts, x, y, f->finite_far, &depth, weights) &&
-                depth < row[px].depth)
-                row[px] = (sample_hit){.depth = depth, .object = item->object,
+            if (triangle_sample(&ts, x, y, f->finite_far, &depth, weights) && depth < row[px].depth)
+                row[px] = (sample_hit){.depth = depth,
+                                       .object = item->object,
                                        .triangle = item->triangle,
                                        .weights = {weights[0], weights[1], weights[2]}};
         }
@@ -611,8 +627,8 @@ static lum_vec4 shade_sample(const reference_frame *f, const sample_hit *h)
     else
         analytic_surface(f, h, &p, &n, &m);
     const lum_scene *s = f->scene;
-    lum_vec3 c = lum_light_evaluate(&s->light_model, f->lights, s->light_count, &m,
-                                    vec3_from(p), vec3_from(dvec3_normalize(n)));
+    lum_vec3 c = lum_light_evaluate(&s->light_model, f->lights, s->light_count, &m, vec3_from(p),
+                                    vec3_from(dvec3_normalize(n)));
     return (lum_vec4){c.x, c.y, c.z, m.alpha};
 }
 
@@ -624,9 +640,9 @@ static double clamp01(double v)
 }
 
 typedef struct {
-    sample_hit *hits;  /* width * BAND_ROWS: the current sample of each pixel */
-    double *sum;       /* width * BAND_ROWS * 4: clamped colours summed over the samples */
-    float *depth;      /* width * BAND_ROWS: the nearest sample's depth */
+    sample_hit *hits; /* width * BAND_ROWS: the current sample of each pixel */
+    double *sum;      /* width * BAND_ROWS * 4: clamped colours summed over the samples */
+    float *depth;     /* width * BAND_ROWS: the nearest sample's depth */
 } band_buffers;
 
 static void render_band(const reference_frame *f, int band, band_buffers *buf)
@@ -702,8 +718,8 @@ static bool render_bands(const reference_frame *f, lum_error *err)
 {
     band_job job = {.frame = f};
     atomic_init(&job.next_band, 0);
-    int threads = f->scene->options.threads > 0 ? f->scene->options.threads
-                                                : lum_thread_count_default();
+    int threads =
+        f->scene->options.threads > 0 ? f->scene->options.threads : lum_thread_count_default();
     threads = threads < f->band_count ? threads : f->band_count;
     lum_thread_pool *pool = threads > 1 ? lum_thread_pool_create(threads) : NULL;
     lum_thread_pool_run(pool, band_worker, &job);
@@ -739,12 +755,14 @@ bool lum_render_reference(const lum_scene *scene, const lum_reference_options *o
                         "reference: samples must be in 1..%d, got %d", LUM_REFERENCE_MAX_SAMPLES,
                         options ? options->samples : 0);
 
-    reference_frame f = {.scene = scene, .samples = options->samples,
-                         .finite_far = isfinite(scene->camera.far), .fb = fb};
+    reference_frame f = {.scene = scene,
+                         .samples = options->samples,
+                         .finite_far = isfinite(scene->camera.far),
+                         .fb = fb};
     f.band_count = (fb->height + BAND_ROWS - 1) / BAND_ROWS;
     f.lights = malloc((size_t)(scene->light_count > 0 ? scene->light_count : 1) * sizeof *f.lights);
-    f.objects = calloc((size_t)(scene->object_count > 0 ? scene->object_count : 1),
-                       sizeof *f.objects);
+    f.objects =
+        calloc((size_t)(scene->object_count > 0 ? scene->object_count : 1), sizeof *f.objects);
     f.bands = calloc((size_t)f.band_count, sizeof *f.bands);
     bool ok = f.lights && f.objects && f.bands;
     if (!ok)

@@ -49,8 +49,8 @@ int lum_reference_sphere_hits(double radius, lum_dvec3 o, lum_dvec3 d,
 
 /* Side: the same quadratic in x and y only, kept where |z| <= h/2, normal (x, y, 0) / r.
  * Caps: z = +-h/2 at t = (+-h/2 - o.z) / d.z, kept where x^2 + y^2 <= r^2, normal +-z. */
-int lum_reference_cylinder_hits(double radius, double height, bool caps, lum_dvec3 o,
-                                lum_dvec3 d, lum_reference_hit hits[LUM_REFERENCE_MAX_HITS])
+int lum_reference_cylinder_hits(double radius, double height, bool caps, lum_dvec3 o, lum_dvec3 d,
+                                lum_reference_hit hits[LUM_REFERENCE_MAX_HITS])
 {
     const double half = 0.5 * height, r2 = radius * radius;
     int n = 0;
@@ -58,8 +58,8 @@ int lum_reference_cylinder_hits(double radius, double height, bool caps, lum_dve
     if (a > 0.0) {
         double fx = o.x - d.x * (b / a), fy = o.y - d.y * (b / a);
         double t[2];
-        int roots = quadratic_roots(a, b, o.x * o.x + o.y * o.y - r2,
-                                    a * (r2 - (fx * fx + fy * fy)), t);
+        int roots =
+            quadratic_roots(a, b, o.x * o.x + o.y * o.y - r2, a * (r2 - (fx * fx + fy * fy)), t);
         for (int k = 0; k < roots; k++) {
             lum_dvec3 p = lum_dvec3_add(o, lum_dvec3_scale(d, t[k]));
             if (fabs(p.z) <= half)

@@ -45,15 +45,16 @@ bool lum_scene_object_mesh(const lum_scene_object *o, lum_mesh *mesh,
     switch (o->kind) {
     case LUM_OBJECT_CUBE: return lum_mesh_cube(mesh, o->size, err);
     case LUM_OBJECT_SPHERE:
-        if (!lum_mesh_sphere(mesh, o->radius, o->parallels, o->meridians, o->noise,
-                             o->noise_axis, o->seed, err))
+        if (!lum_mesh_sphere(mesh, o->radius, o->parallels, o->meridians, o->noise, o->noise_axis,
+                             o->seed, err))
             return false;
         /* The lab 09_3 colours are a formula over the sphere's grid (mesh.h). */
         return o->colors != LUM_SPHERE_COLORS_LAB09_3 ||
                lum_mesh_sphere_lab09_colors(mesh, o->parallels, o->meridians, err);
     case LUM_OBJECT_CYLINDER:
         return lum_mesh_cylinder(mesh, o->radius, o->height, o->segments, o->caps, err);
-    case LUM_OBJECT_CONE: return lum_mesh_cone(mesh, o->radius, o->height, o->segments, o->caps, err);
+    case LUM_OBJECT_CONE:
+        return lum_mesh_cone(mesh, o->radius, o->height, o->segments, o->caps, err);
     case LUM_OBJECT_PLANE: return lum_mesh_plane(mesh, o->size, o->segments, err);
     case LUM_OBJECT_OBJ: return lum_obj_load(o->path, mesh, materials, material_count, err);
     }
@@ -62,7 +63,8 @@ bool lum_scene_object_mesh(const lum_scene_object *o, lum_mesh *mesh,
 
 static lum_vertex_in *vertex_inputs(const lum_mesh *mesh)
 {
-    lum_vertex_in *v = malloc((size_t)(mesh->vertex_count > 0 ? mesh->vertex_count : 1) * sizeof *v);
+    lum_vertex_in *v =
+        malloc((size_t)(mesh->vertex_count > 0 ? mesh->vertex_count : 1) * sizeof *v);
     if (!v)
         return NULL;
     for (int i = 0; i < mesh->vertex_count; i++) {
@@ -78,11 +80,11 @@ static lum_vertex_in *vertex_inputs(const lum_mesh *mesh)
  * triangles are bucketed by group with one counting pass, and each group's vertices are
  * gathered through a remap table stamped with the group, in O(vertices + triangles). */
 typedef struct {
-    int group_count;     /* material groups: group g + 1 holds material g, group 0 "none" */
-    int *first;          /* group_count + 1 offsets into order */
-    int *order;          /* triangle numbers, grouped */
-    int *stamp;          /* per mesh vertex: the last group that gathered it */
-    uint32_t *remap;     /* per mesh vertex: its index in that group */
+    int group_count;         /* material groups: group g + 1 holds material g, group 0 "none" */
+    int *first;              /* group_count + 1 offsets into order */
+    int *order;              /* triangle numbers, grouped */
+    int *stamp;              /* per mesh vertex: the last group that gathered it */
+    uint32_t *remap;         /* per mesh vertex: its index in that group */
     lum_vertex_in *vertices; /* the current group's vertices */
     uint32_t *indices;       /* the current group's triangles, 3 indices each */
 } material_groups;
@@ -117,8 +119,7 @@ static bool material_groups_init(material_groups *g, const lum_mesh *mesh, int m
     g->vertices = malloc(v * sizeof *g->vertices);
     g->indices = malloc(3 * t * sizeof *g->indices);
     int *next = malloc((size_t)g->group_count * sizeof *next); /* fill cursor per group */
-    if (!g->first || !g->order || !g->stamp || !g->remap || !g->vertices || !g->indices ||
-        !next) {
+    if (!g->first || !g->order || !g->stamp || !g->remap || !g->vertices || !g->indices || !next) {
         free(next);
         material_groups_free(g);
         *g = (material_groups){0};
@@ -141,8 +142,7 @@ static bool material_groups_init(material_groups *g, const lum_mesh *mesh, int m
 
 /* Gather group k's triangles and vertices into g->indices and g->vertices. */
 static void material_group_gather(material_groups *g, int k, const lum_mesh *mesh,
-                                  const lum_vertex_in *all, int *vertex_count,
-                                  int *triangle_count)
+                                  const lum_vertex_in *all, int *vertex_count, int *triangle_count)
 {
     int nv = 0, nt = 0;
     for (int j = g->first[k]; j < g->first[k + 1]; j++, nt++)
@@ -181,7 +181,8 @@ static bool plan_add_batch(lum_render_plan *plan, int object_index, const lum_ma
                            lum_vertex_in *vertices, int vertex_count, uint32_t *indices,
                            int triangle_count, lum_error *err)
 {
-    lum_render_batch *grown = realloc(plan->batches, (size_t)(plan->batch_count + 1) * sizeof *grown);
+    lum_render_batch *grown =
+        realloc(plan->batches, (size_t)(plan->batch_count + 1) * sizeof *grown);
     if (!grown) {
         free(vertices);
         free(indices);
@@ -209,19 +210,20 @@ static bool plan_object(lum_render_plan *plan, int object_index, const lum_mesh 
                         lum_error *err)
 {
     const lum_scene_object *o = &plan->scene->objects[object_index];
-    lum_material fallback = o->material >= 0 ? plan->scene->materials[o->material].material
-                                             : lum_material_default();
+    lum_material fallback =
+        o->material >= 0 ? plan->scene->materials[o->material].material : lum_material_default();
     lum_vertex_in *vertices = vertex_inputs(mesh);
     if (!vertices)
         return lum_fail_oom(err, NULL);
     if (o->material >= 0 || !mesh->triangle_material) {
-        uint32_t *indices = copy_of(mesh->indices, 3 * (size_t)mesh->triangle_count * sizeof *indices);
+        uint32_t *indices =
+            copy_of(mesh->indices, 3 * (size_t)mesh->triangle_count * sizeof *indices);
         if (!indices) {
             free(vertices);
             return lum_fail_oom(err, NULL);
         }
-        return plan_add_batch(plan, object_index, &fallback, vertices, mesh->vertex_count,
-                              indices, mesh->triangle_count, err);
+        return plan_add_batch(plan, object_index, &fallback, vertices, mesh->vertex_count, indices,
+                              mesh->triangle_count, err);
     }
     material_groups groups;
     bool ok = material_groups_init(&groups, mesh, obj_material_count) || lum_fail_oom(err, NULL);
@@ -276,8 +278,8 @@ bool lum_render_prepare(const lum_scene *scene, lum_render_plan *plan, lum_error
     *plan = (lum_render_plan){.scene = scene};
     plan->view = lum_scene_view_matrix(scene);
     plan->projection = lum_scene_projection_matrix(scene);
-    plan->lights = malloc((size_t)(scene->light_count > 0 ? scene->light_count : 1) *
-                          sizeof *plan->lights);
+    plan->lights =
+        malloc((size_t)(scene->light_count > 0 ? scene->light_count : 1) * sizeof *plan->lights);
     if (!plan->lights)
         return lum_fail_oom(err, NULL);
     for (int i = 0; i < scene->light_count; i++)
@@ -365,8 +367,7 @@ bool lum_render_frame(const lum_render_plan *plan, const lum_render_request *req
     return ok;
 }
 
-bool lum_render_scene(const lum_scene *scene, lum_framebuffer *fb, lum_stats *stats,
-                      lum_error *err)
+bool lum_render_scene(const lum_scene *scene, lum_framebuffer *fb, lum_stats *stats, lum_error *err)
 {
     return lum_render_scene_with(scene, NULL, fb, stats, err);
 }

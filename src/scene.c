@@ -18,7 +18,7 @@
 #define SCENE_SIZE_MAX 16384       /* image width and height */
 #define SCENE_MAX_MATERIALS 65536
 #define SCENE_MAX_OBJECTS 65536
-#define SUGGEST_MAX_LEN 64         /* longer words get no "did you mean" */
+#define SUGGEST_MAX_LEN 64 /* longer words get no "did you mean" */
 
 #define COUNT(a) ((int)(sizeof(a) / sizeof((a)[0])))
 
@@ -29,8 +29,8 @@ typedef enum { CTX_TOP, CTX_CAMERA, CTX_LIGHT_MODEL, CTX_LIGHT, CTX_MATERIAL, CT
 typedef struct {
     const char *text; /* NUL-terminated copy, quotes removed */
     int len;
-    int column;       /* 1-based byte column of the first character (the quote if quoted) */
-    int end_column;   /* the column just past the token */
+    int column;     /* 1-based byte column of the first character (the quote if quoted) */
+    int end_column; /* the column just past the token */
     bool quoted;
 } token;
 
@@ -41,7 +41,9 @@ typedef struct {
     int n;
 } statement;
 
-typedef struct { int line, column; } where;
+typedef struct {
+    int line, column;
+} where;
 
 typedef struct {
     const char *file;   /* the name used in messages */
@@ -50,11 +52,11 @@ typedef struct {
     lum_error *err;
     int line;
     context ctx;
-    where block_at;     /* the open block's keyword */
+    where block_at;                                /* the open block's keyword */
     where eye_at, target_at, up_at, projection_at; /* camera statements, for the final checks */
     int light_capacity, material_capacity, object_capacity; /* material_lines too */
-    int *material_lines;  /* the line each material is defined on, for the duplicate message */
-    int *slots;           /* material name hash: index + 1, 0 empty; slot_count a power of two */
+    int *material_lines; /* the line each material is defined on, for the duplicate message */
+    int *slots;          /* material name hash: index + 1, 0 empty; slot_count a power of two */
     int slot_count;
     int token_count;
     /* Every token is at least one byte, so a line has at most SCENE_LINE_MAX + 1 of them (the
@@ -72,7 +74,8 @@ static bool vfail(parser *p, int line, int column, const char *fmt, va_list ap)
     return lum_fail(p->err, LUM_EXIT_BAD_INPUT, p->file, line, column, "%s", message);
 }
 
-static bool fail_at(parser *p, int column, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static bool fail_at(parser *p, int column, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
 static bool fail_at(parser *p, int column, const char *fmt, ...)
 {
     va_list ap;
@@ -82,7 +85,8 @@ static bool fail_at(parser *p, int column, const char *fmt, ...)
     return false;
 }
 
-static bool fail_where(parser *p, where w, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static bool fail_where(parser *p, where w, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
 static bool fail_where(parser *p, where w, const char *fmt, ...)
 {
     va_list ap;
@@ -100,7 +104,9 @@ static bool fail_oom(parser *p)
 /* A token as a message shows it: at most ~48 bytes, control bytes as \xNN, never cutting a
  * UTF-8 sequence. Returned by value so `show(t).s` can go straight into a printf argument
  * list (C11 6.2.4p8: the temporary lives until the end of the full expression). */
-typedef struct { char s[96]; } shown;
+typedef struct {
+    char s[96];
+} shown;
 
 static shown show(const token *t)
 {
@@ -135,11 +141,11 @@ static shown show(const token *t)
  * long), and a candidate whose length differs by more than 3 is skipped first: it cannot be
  * within lum_suggest's 3 edits, and skipping it keeps the search linear in practice. */
 typedef struct {
-    const char *word;   /* what the user wrote */
+    const char *word; /* what the user wrote */
     size_t len;
     const char *batch[64];
     int batch_count;
-    const char *best;   /* the nearest so far, or NULL */
+    const char *best; /* the nearest so far, or NULL */
     int distance;
 } suggestion;
 
@@ -393,8 +399,7 @@ static bool parse_int(parser *p, const token *t, long long lo, long long hi, con
     return true;
 }
 
-static bool parse_int_statement(parser *p, const statement *s, long long lo, long long hi,
-                                int *out)
+static bool parse_int_statement(parser *p, const statement *s, long long lo, long long hi, int *out)
 {
     long long v;
     char what[80];
@@ -421,8 +426,8 @@ static void word_list(char *out, size_t size, const word *words, int count)
 }
 
 /* `what` names the value in the message ("object kind"); NULL: "value ... for 'keyword'". */
-static bool parse_word(parser *p, const statement *s, const token *t, const word *words,
-                       int count, const char *what, int *out)
+static bool parse_word(parser *p, const statement *s, const token *t, const word *words, int count,
+                       const char *what, int *out)
 {
     for (int i = 0; i < count; i++)
         if (strcmp(t->text, words[i].name) == 0) {
@@ -467,7 +472,8 @@ static const word SHADING_WORDS[] = {
     {"flat", LUM_SHADING_FLAT}, {"gouraud", LUM_SHADING_GOURAUD}, {"phong", LUM_SHADING_PHONG}};
 static const word NORMALS_WORDS[] = {{"face", LUM_NORMALS_FACE}, {"vertex", LUM_NORMALS_VERTEX}};
 static const word SPECULAR_WORDS[] = {{"phong", LUM_SPECULAR_PHONG}, {"blinn", LUM_SPECULAR_BLINN}};
-static const word CULL_WORDS[] = {{"none", LUM_CULL_NONE}, {"back", LUM_CULL_BACK}, {"front", LUM_CULL_FRONT}};
+static const word CULL_WORDS[] = {
+    {"none", LUM_CULL_NONE}, {"back", LUM_CULL_BACK}, {"front", LUM_CULL_FRONT}};
 static const word RASTER_WORDS[] = {{"fixed", LUM_RASTER_FIXED}, {"float", LUM_RASTER_FLOAT}};
 static const word VIEWER_WORDS[] = {{"local", 1}, {"infinite", 0}};
 static const word SWITCH_WORDS[] = {{"on", 1}, {"off", 0}};
@@ -475,15 +481,17 @@ static const word SPACE_WORDS[] = {{"world", LUM_SPACE_WORLD}, {"eye", LUM_SPACE
 static const word NOISE_AXIS_WORDS[] = {
     {"radial", LUM_NOISE_RADIAL}, {"x", LUM_NOISE_X}, {"y", LUM_NOISE_Y}, {"z", LUM_NOISE_Z}};
 static const word COLOR_MATERIAL_WORDS[] = {
-    {"none", LUM_COLOR_MATERIAL_NONE},       {"emission", LUM_COLOR_MATERIAL_EMISSION},
-    {"ambient", LUM_COLOR_MATERIAL_AMBIENT}, {"diffuse", LUM_COLOR_MATERIAL_DIFFUSE},
+    {"none", LUM_COLOR_MATERIAL_NONE},
+    {"emission", LUM_COLOR_MATERIAL_EMISSION},
+    {"ambient", LUM_COLOR_MATERIAL_AMBIENT},
+    {"diffuse", LUM_COLOR_MATERIAL_DIFFUSE},
     {"specular", LUM_COLOR_MATERIAL_SPECULAR},
     {"ambient_and_diffuse", LUM_COLOR_MATERIAL_AMBIENT_AND_DIFFUSE}};
-static const word SPHERE_COLORS_WORDS[] = {
-    {"none", LUM_SPHERE_COLORS_NONE}, {"lab09_3", LUM_SPHERE_COLORS_LAB09_3}};
-static const word KIND_WORDS[] = {
-    {"cube", LUM_OBJECT_CUBE}, {"sphere", LUM_OBJECT_SPHERE}, {"cylinder", LUM_OBJECT_CYLINDER},
-    {"cone", LUM_OBJECT_CONE}, {"plane", LUM_OBJECT_PLANE},   {"obj", LUM_OBJECT_OBJ}};
+static const word SPHERE_COLORS_WORDS[] = {{"none", LUM_SPHERE_COLORS_NONE},
+                                           {"lab09_3", LUM_SPHERE_COLORS_LAB09_3}};
+static const word KIND_WORDS[] = {{"cube", LUM_OBJECT_CUBE},         {"sphere", LUM_OBJECT_SPHERE},
+                                  {"cylinder", LUM_OBJECT_CYLINDER}, {"cone", LUM_OBJECT_CONE},
+                                  {"plane", LUM_OBJECT_PLANE},       {"obj", LUM_OBJECT_OBJ}};
 
 /* ---- top-level settings ---- */
 
@@ -610,9 +618,11 @@ static bool cam_orthographic(parser *p, const statement *s)
     if (!parse_numbers(p, s, 6, "6 numbers (left right bottom top near far)", v))
         return false;
     if (v[0] == v[1])
-        return fail_at(p, s->v[1].column, "left and right must differ, both are %s", show(&s->v[0]).s);
+        return fail_at(p, s->v[1].column, "left and right must differ, both are %s",
+                       show(&s->v[0]).s);
     if (v[2] == v[3])
-        return fail_at(p, s->v[3].column, "bottom and top must differ, both are %s", show(&s->v[2]).s);
+        return fail_at(p, s->v[3].column, "bottom and top must differ, both are %s",
+                       show(&s->v[2]).s);
     if (!(v[5] > v[4]))
         return fail_at(p, s->v[5].column, "far (%s) must be greater than near (%s)",
                        show(&s->v[5]).s, show(&s->v[4]).s);
@@ -660,14 +670,16 @@ static bool camera_check(parser *p)
     double ul = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
     double sine = sqrt(cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2]) / (fl * ul);
     if (!(sine >= 1e-4)) /* within 0.006 degrees: the view matrix would be mostly rounding */
-        return fail_where(p, at, "the camera's up vector is parallel to the view direction "
-                                 "(from eye to target)");
+        return fail_where(p, at,
+                          "the camera's up vector is parallel to the view direction "
+                          "(from eye to target)");
     /* The same in float, as lum_mat4_look_at computes it: s = normalize(f x up) must exist. */
     lum_vec3 side = lum_vec3_cross(lum_vec3_normalize(lum_vec3_sub(c->target, c->eye)), c->up);
     lum_mat4 view = lum_mat4_look_at(c->eye, c->target, c->up);
     if (!mat4_is_finite(&view) || !lum_vec3_is_finite(side) || is_zero3(side))
-        return fail_where(p, at, "the camera's eye, target or up is too large or too small "
-                                 "for a float view matrix");
+        return fail_where(p, at,
+                          "the camera's eye, target or up is too large or too small "
+                          "for a float view matrix");
     return true;
 }
 
@@ -787,8 +799,8 @@ static bool check_cutoff(parser *p, const token *t, float cutoff)
 {
     if ((cutoff >= 0.0f && cutoff <= 90.0f) || cutoff == 180.0f)
         return true;
-    return fail_at(p, t->column, "the spot cutoff must be in [0, 90] degrees or exactly 180, got %s",
-                   show(t).s);
+    return fail_at(p, t->column,
+                   "the spot cutoff must be in [0, 90] degrees or exactly 180, got %s", show(t).s);
 }
 
 static bool check_exponent(parser *p, const token *t, float exponent)
@@ -887,7 +899,8 @@ static bool mat_shininess(parser *p, const statement *s)
     if (!parse_number(p, s, &v))
         return false;
     if (!(v >= 0.0f))
-        return fail_at(p, s->v[0].column, "'shininess' must be at least 0, got %s", show(&s->v[0]).s);
+        return fail_at(p, s->v[0].column, "'shininess' must be at least 0, got %s",
+                       show(&s->v[0]).s);
     current_material(p)->shininess = v;
     return true;
 }
@@ -1177,12 +1190,17 @@ static const keyword TOP_KEYWORDS[] = {
 };
 
 static const keyword CAMERA_KEYWORDS[] = {
-    {"eye", cam_eye, 0}, {"target", cam_target, 0}, {"up", cam_up, 0},
-    {"perspective", cam_perspective, 0}, {"orthographic", cam_orthographic, 0},
+    {"eye", cam_eye, 0},
+    {"target", cam_target, 0},
+    {"up", cam_up, 0},
+    {"perspective", cam_perspective, 0},
+    {"orthographic", cam_orthographic, 0},
 };
 
 static const keyword LIGHT_MODEL_KEYWORDS[] = {
-    {"ambient", lm_ambient, 0}, {"viewer", lm_viewer, 0}, {"facing", lm_facing, 0},
+    {"ambient", lm_ambient, 0},
+    {"viewer", lm_viewer, 0},
+    {"facing", lm_facing, 0},
 };
 
 static const keyword LIGHT_KEYWORDS[] = {
@@ -1391,7 +1409,8 @@ static bool open_block(parser *p, const statement *s)
                            suggestion_text(&g).s);
         return fail_at(p, s->kw->column,
                        "'%s' does not open a block (blocks are camera, light_model, light, "
-                       "material and object)", show(s->kw).s);
+                       "material and object)",
+                       show(s->kw).s);
     }
     }
     if (!ok)
@@ -1445,19 +1464,22 @@ static bool misplaced_or_unknown(parser *p, const statement *s)
         char list[128];
         join_or(list, sizeof list, owners, owner_count);
         if (p->ctx == CTX_TOP)
-            return fail_at(p, s->kw->column, "'%s' must be inside %s %s block", name,
-                           article(list), list);
+            return fail_at(p, s->kw->column, "'%s' must be inside %s %s block", name, article(list),
+                           list);
         return fail_at(p, s->kw->column, "'%s' belongs in %s %s block%s, not in %s %s block", name,
-                       article(list), list, find_keyword(CTX_TOP, name) ? " or at the top level" : "",
+                       article(list), list,
+                       find_keyword(CTX_TOP, name) ? " or at the top level" : "",
                        article(here_name), here_name);
     }
     if (p->ctx != CTX_TOP && find_keyword(CTX_TOP, name))
-        return fail_at(p, s->kw->column, "'%s' is a top-level setting, not allowed inside %s %s block",
-                       name, article(here_name), here_name);
+        return fail_at(p, s->kw->column,
+                       "'%s' is a top-level setting, not allowed inside %s %s block", name,
+                       article(here_name), here_name);
     if (p->ctx != CTX_TOP && opens != CTX_TOP)
         return fail_at(p, s->kw->column,
                        "blocks do not nest: the %s block opened at line %d is still open "
-                       "(missing '}'?)", here_name, p->block_at.line);
+                       "(missing '}'?)",
+                       here_name, p->block_at.line);
 
     suggestion g = suggestion_start(name);
     const block *b = &BLOCKS[p->ctx];
@@ -1522,7 +1544,8 @@ static bool parse_line(parser *p, const char *line, int len)
     if (p->ctx != CTX_TOP)
         return fail_at(p, t[0].column,
                        "blocks do not nest: the %s block opened at line %d is still open "
-                       "(missing '}'?)", BLOCKS[p->ctx].name, p->block_at.line);
+                       "(missing '}'?)",
+                       BLOCKS[p->ctx].name, p->block_at.line);
     return open_block(p, &s);
 }
 
@@ -1539,7 +1562,8 @@ static bool parse_text(parser *p, const char *text, size_t len)
         /* cppcheck-suppress knownConditionTrueFalse */
         size_t content = n > 0 && pos[n - 1] == '\r' ? n - 1 : n;
         if (content > SCENE_LINE_MAX)
-            return fail_at(p, SCENE_LINE_MAX + 1, "the line is longer than %d bytes", SCENE_LINE_MAX);
+            return fail_at(p, SCENE_LINE_MAX + 1, "the line is longer than %d bytes",
+                           SCENE_LINE_MAX);
         if (!parse_line(p, pos, (int)n))
             return false;
         pos = nl ? nl + 1 : end;
@@ -1557,10 +1581,17 @@ static void scene_defaults(lum_scene *s)
     s->height = 480;
     s->background = lum_vec4_make(0.0f, 0.0f, 0.0f, 1.0f);
     s->camera = (lum_camera){
-        .eye = {0.0f, 0.0f, 5.0f}, .target = {0.0f, 0.0f, 0.0f}, .up = {0.0f, 1.0f, 0.0f},
-        .projection = LUM_PROJECTION_PERSPECTIVE, .fovy_deg = 45.0f,
-        .left = -1.0f, .right = 1.0f, .bottom = -1.0f, .top = 1.0f,
-        .near = 0.1f, .far = 100.0f,
+        .eye = {0.0f, 0.0f, 5.0f},
+        .target = {0.0f, 0.0f, 0.0f},
+        .up = {0.0f, 1.0f, 0.0f},
+        .projection = LUM_PROJECTION_PERSPECTIVE,
+        .fovy_deg = 45.0f,
+        .left = -1.0f,
+        .right = 1.0f,
+        .bottom = -1.0f,
+        .top = 1.0f,
+        .near = 0.1f,
+        .far = 100.0f,
     };
     s->light_model = lum_light_model_default();
     s->options = lum_render_options_default();

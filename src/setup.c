@@ -68,8 +68,8 @@ static void setup_float_edges(lum_setup_triangle *t, float sign)
 
 lum_setup_result lum_setup(lum_setup_triangle *t, const lum_clip_vertex *a,
                            const lum_clip_vertex *b, const lum_clip_vertex *c,
-                           const float *provoking, int width, int height,
-                           lum_raster_mode mode, int subpixel_bits, lum_cull cull)
+                           const float *provoking, int width, int height, lum_raster_mode mode,
+                           int subpixel_bits, lum_cull cull)
 {
     const lum_clip_vertex *v[3] = {a, b, c};
     t->mode = mode;

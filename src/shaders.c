@@ -4,14 +4,24 @@
 
 /* Varying layout of the per-vertex programs (flat, Gouraud): the lit colour. */
 enum {
-    VERTEX_LIT_R = LUM_LIT_VARYING_COLOR, VERTEX_LIT_G, VERTEX_LIT_B, VERTEX_LIT_A,
+    VERTEX_LIT_R = LUM_LIT_VARYING_COLOR,
+    VERTEX_LIT_G,
+    VERTEX_LIT_B,
+    VERTEX_LIT_A,
     VERTEX_LIT_COUNT
 };
 /* Varying layout of the per-fragment program (Phong), as shader.h publishes it. */
 enum {
-    PHONG_P_X = LUM_PHONG_VARYING_POSITION, PHONG_P_Y, PHONG_P_Z,
-    PHONG_N_X = LUM_PHONG_VARYING_NORMAL, PHONG_N_Y, PHONG_N_Z,
-    PHONG_C_R = LUM_PHONG_VARYING_COLOR, PHONG_C_G, PHONG_C_B, PHONG_C_A, /* colour material only */
+    PHONG_P_X = LUM_PHONG_VARYING_POSITION,
+    PHONG_P_Y,
+    PHONG_P_Z,
+    PHONG_N_X = LUM_PHONG_VARYING_NORMAL,
+    PHONG_N_Y,
+    PHONG_N_Z,
+    PHONG_C_R = LUM_PHONG_VARYING_COLOR,
+    PHONG_C_G,
+    PHONG_C_B,
+    PHONG_C_A, /* colour material only */
     PHONG_COUNT_WITH_COLOR
 };
 #define PHONG_COUNT_WITHOUT_COLOR PHONG_C_R
@@ -24,7 +34,10 @@ lum_material lum_material_with_vertex_color(const lum_material *m, lum_color_mat
     switch (mode) {
     case LUM_COLOR_MATERIAL_EMISSION: r.emission = rgb; break;
     case LUM_COLOR_MATERIAL_AMBIENT: r.ambient = rgb; break;
-    case LUM_COLOR_MATERIAL_DIFFUSE: r.diffuse = rgb; r.alpha = c.w; break;
+    case LUM_COLOR_MATERIAL_DIFFUSE:
+        r.diffuse = rgb;
+        r.alpha = c.w;
+        break;
     case LUM_COLOR_MATERIAL_SPECULAR: r.specular = rgb; break;
     case LUM_COLOR_MATERIAL_AMBIENT_AND_DIFFUSE:
         r.ambient = rgb;
@@ -104,8 +117,7 @@ static lum_vec4 output_per_vertex_vs(const void *uniforms, const lum_vertex_in *
     return clip_position(&u->transform, in->position);
 }
 
-static void interpolated_color_fs(const void *uniforms, const lum_fragment_batch *b,
-                                  lum_vec4 *out)
+static void interpolated_color_fs(const void *uniforms, const lum_fragment_batch *b, lum_vec4 *out)
 {
     (void)uniforms;
     for (int i = 0; i < b->count; i++)
@@ -119,8 +131,7 @@ static lum_vec4 phong_vs(const void *uniforms, const lum_vertex_in *in, float *o
 {
     const lum_lighting_uniforms *u = uniforms;
     lum_vec3 p_eye = lum_mat4_mul_point(&u->transform.modelview, in->position);
-    lum_vec3 n_eye =
-        lum_vec3_normalize(lum_mat3_mul_vec3(&u->transform.normal_matrix, in->normal));
+    lum_vec3 n_eye = lum_vec3_normalize(lum_mat3_mul_vec3(&u->transform.normal_matrix, in->normal));
     out[PHONG_P_X] = p_eye.x;
     out[PHONG_P_Y] = p_eye.y;
     out[PHONG_P_Z] = p_eye.z;
@@ -178,8 +189,7 @@ static void phong_batch_fs(const void *uniforms, const lum_fragment_batch *b, lu
 
 void lum_lighting_uniforms_prepare(lum_lighting_uniforms *u)
 {
-    lum_light_batch_plan_init(&u->batch, &u->light_model, u->lights, u->light_count,
-                              &u->material);
+    lum_light_batch_plan_init(&u->batch, &u->light_model, u->lights, u->light_count, &u->material);
     u->batch_ready = true;
 }
 

@@ -47,8 +47,8 @@ static void walk_allocations(const char *scene)
     char out[512], cmd[2048], err[4096];
     snprintf(out, sizeof out, "%s/out.png", tmpdir);
     unlink(out);
-    snprintf(cmd, sizeof cmd, "LUMINA_ALLOC_REPORT=1 '%s' render '%s' -o '%s' --threads 1",
-             binary, scene, out);
+    snprintf(cmd, sizeof cmd, "LUMINA_ALLOC_REPORT=1 '%s' render '%s' -o '%s' --threads 1", binary,
+             scene, out);
     int status = cli_run(cmd, err, sizeof err);
     if (status != 0)
         fail_msg("%s without failures: status %d, stderr '%s'", scene, status, err);
@@ -63,8 +63,8 @@ static void walk_allocations(const char *scene)
         unlink(out);
         if (keep)
             assert_true(cli_write_file(out, OLD, sizeof OLD));
-        snprintf(cmd, sizeof cmd, "LUMINA_FAIL_ALLOC=%ld '%s' render '%s' -o '%s' --threads 1",
-                 n, binary, scene, out);
+        snprintf(cmd, sizeof cmd, "LUMINA_FAIL_ALLOC=%ld '%s' render '%s' -o '%s' --threads 1", n,
+                 binary, scene, out);
         status = cli_run(cmd, err, sizeof err);
         if (n == total + 1) {
             if (status != 0)
@@ -78,8 +78,8 @@ static void walk_allocations(const char *scene)
         }
         /* "lumina: out of memory" or with the file being read: "lumina: FILE: out of memory" */
         size_t len = strlen(err);
-        bool one_line = len > 8 && strncmp(err, "lumina: ", 8) == 0 &&
-                        strchr(err, '\n') == err + len - 1;
+        bool one_line =
+            len > 8 && strncmp(err, "lumina: ", 8) == 0 && strchr(err, '\n') == err + len - 1;
         if (status != 1 || !one_line || !strstr(err, "out of memory\n"))
             fail_msg("%s, allocation %ld of %ld failing: status %d, stderr '%s'; wanted status "
                      "1 and one 'lumina: ...: out of memory' line",
@@ -97,8 +97,8 @@ static void walk_allocations(const char *scene)
             fail_msg("%s, allocation %ld failing: a temporary file was left", scene, n);
         failed++;
     }
-    printf("%s: %ld allocations, %d failures reported cleanly, %d survived\n", scene, total,
-           failed, survived);
+    printf("%s: %ld allocations, %d failures reported cleanly, %d survived\n", scene, total, failed,
+           survived);
 }
 
 static void test_every_allocation_of_a_shapes_scene(void **state)
@@ -135,8 +135,8 @@ int main(int argc, char **argv)
     (void)argc;
     /* lumina-failalloc sits beside this test binary (the Makefile builds both). */
     const char *slash = strrchr(argv[0], '/');
-    snprintf(binary, sizeof binary, "%.*slumina-failalloc",
-             slash ? (int)(slash - argv[0] + 1) : 0, argv[0]);
+    snprintf(binary, sizeof binary, "%.*slumina-failalloc", slash ? (int)(slash - argv[0] + 1) : 0,
+             argv[0]);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_allocation_of_a_shapes_scene),
         cmocka_unit_test(test_every_allocation_of_an_obj_scene),

@@ -59,7 +59,8 @@ static void expect_rejected(const char *scene, const char *file, const char *tex
         int status = cli_run(cmd, err, sizeof err);
         if (status != 2 || !cli_one_diagnostic(err, file) || (text && !strstr(err, text)))
             fail_msg("%s: status %d, stderr '%s'; wanted status 2 and one line 'lumina: %s:"
-                     "[LINE:COL:] ...%s'", scene, status, err, file, text ? text : "");
+                     "[LINE:COL:] ...%s'",
+                     scene, status, err, file, text ? text : "");
         if (existing) {
             size_t size = 0;
             char *now = cli_read_file(out, &size);
@@ -137,8 +138,7 @@ static void test_every_bad_file(void **state)
         } else {
             char body[2048];
             snprintf(scene, sizeof scene, "%s/obj.scene", tmpdir);
-            int n = snprintf(body, sizeof body, "size 8 8\nobject obj {\n  file \"%s\"\n}\n",
-                             path);
+            int n = snprintf(body, sizeof body, "size 8 8\nobject obj {\n  file \"%s\"\n}\n", path);
             assert_true(cli_write_file(scene, body, (size_t)n));
             if (mtl[0])
                 snprintf(file, sizeof file, "%s/tests/bad/%s", cwd, mtl);
@@ -163,8 +163,8 @@ static void write_obj_scene(const char *scene, const char *obj_path)
 
 /* A file of `size` bytes: `head`, then `fill` repeated, then the tail_size bytes of `tail`
  * (which may hold a NUL). Returns the line and column of the first NUL (0, 0 if none). */
-static void write_big(const char *path, const char *head, char fill, size_t size,
-                      const char *tail, size_t tail_size, int *nul_line, int *nul_column)
+static void write_big(const char *path, const char *head, char fill, size_t size, const char *tail,
+                      size_t tail_size, int *nul_line, int *nul_column)
 {
     char *buf = malloc(size);
     assert_non_null(buf);
@@ -236,7 +236,8 @@ static void test_generated_hostile_inputs(void **state)
 
     /* NUL bytes made here too, after 1 MB of comments: found with the right line */
     snprintf(path, sizeof path, "%s/nul-late.scene", tmpdir);
-    static const char nul_tail[] = "size 8 8\nbackground 0\0" "5\n";
+    static const char nul_tail[] = "size 8 8\nbackground 0\0"
+                                   "5\n";
     int nul_line = 0, nul_column = 0;
     write_big(path, "#", '\n', 1u << 20, nul_tail, sizeof nul_tail - 1, &nul_line, &nul_column);
     expect_rejected(path, path, "NUL byte");
@@ -250,8 +251,10 @@ static void test_generated_hostile_inputs(void **state)
     /* --size beyond the limit is refused at once, before anything is allocated */
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
-    snprintf(cmd, sizeof cmd, "'%s' render tests/bad/unknown_keyword.scene --size 100000x100000 "
-             "-o '%s/out/x.png'", cli_lumina(), tmpdir);
+    snprintf(cmd, sizeof cmd,
+             "'%s' render tests/bad/unknown_keyword.scene --size 100000x100000 "
+             "-o '%s/out/x.png'",
+             cli_lumina(), tmpdir);
     assert_int_equal(cli_run(cmd, err, sizeof err), 2);
     clock_gettime(CLOCK_MONOTONIC, &t1);
     double seconds = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
@@ -339,8 +342,10 @@ static void test_odd_but_valid_inputs(void **state)
     /* faces mixing v and v//vn */
     char scene[700], body[2048];
     snprintf(scene, sizeof scene, "%s/mixed.scene", tmpdir);
-    int n = snprintf(body, sizeof body, "size 16 12\nlight {\n  position 0 0 1 0\n}\n"
-                 "object obj {\n  file \"%s/tests/data/mixed_normals.obj\"\n}\n", cwd);
+    int n = snprintf(body, sizeof body,
+                     "size 16 12\nlight {\n  position 0 0 1 0\n}\n"
+                     "object obj {\n  file \"%s/tests/data/mixed_normals.obj\"\n}\n",
+                     cwd);
     assert_true(cli_write_file(scene, body, (size_t)n));
     snprintf(p[7], sizeof p[7], "%s/mixed.png", tmpdir);
     expect_render(scene, p[7]);

@@ -125,8 +125,8 @@ static void test_bad_scenes(void **state)
         snprintf(want, sizeof want, "lumina: %s:%s", path, position);
         if (status != 2 || strncmp(err, want, strlen(want)) != 0 || !strstr(err, text) ||
             strchr(err, '\n') != err + strlen(err) - 1)
-            fail_msg("%s: status %d, stderr '%s'; wanted status 2 and one line '%s ... %s'",
-                     path, status, err, want, text);
+            fail_msg("%s: status %d, stderr '%s'; wanted status 2 and one line '%s ... %s'", path,
+                     status, err, want, text);
         assert_false(file_exists(out));
         checked++;
     }
@@ -166,8 +166,8 @@ static void test_bad_obj_files(void **state)
             snprintf(position, sizeof position, ".obj: ");
         if (status != 2 || !strstr(err, position) || !strstr(err, text) ||
             strncmp(err, "lumina: ", 8) != 0)
-            fail_msg("%s: status %d, stderr '%s'; wanted status 2, '%s' and '%s'", obj, status,
-                     err, position, text);
+            fail_msg("%s: status %d, stderr '%s'; wanted status 2, '%s' and '%s'", obj, status, err,
+                     position, text);
         assert_false(file_exists(out));
         checked++;
     }
@@ -197,7 +197,9 @@ static void test_usage_errors(void **state)
 {
     (void)state;
     char err[4096];
-    struct { const char *args, *expect; } cases[] = {
+    struct {
+        const char *args, *expect;
+    } cases[] = {
         {"render scenes/none.scene", "none.scene"},
         {"render", "needs a scene file"},
         {"rendr x.scene", "did you mean 'render'?"},
@@ -269,8 +271,8 @@ static void test_inspection_options(void **state)
     snprintf(out, sizeof out, "%s/inspect.png", tmpdir);
     snprintf(args, sizeof args, "render '%s' -o '%s' --aov all --stats --probe 12,8", scene, out);
     assert_int_equal(run(args, err, sizeof err), 0);
-    const char *names[] = {"emission", "ambient", "diffuse", "specular", "attenuation", "spot",
-                           "normal", "depth", "overdraw", "triangles", "wireframe"};
+    const char *names[] = {"emission", "ambient", "diffuse",  "specular",  "attenuation", "spot",
+                           "normal",   "depth",   "overdraw", "triangles", "wireframe"};
     for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) {
         snprintf(path, sizeof path, "%s/inspect.%s.png", tmpdir, names[k]);
         if (!file_exists(path))

@@ -44,12 +44,11 @@
  */
 enum { KNOWN_W = 3, KNOWN_H = 2 };
 static const uint8_t KNOWN_A[KNOWN_W * KNOWN_H * 4] = {
-    10, 20, 30, 255, 10, 20, 30, 255, 10, 20, 30, 255,
-    200, 100, 50, 255, 0, 0, 0, 255, 7, 7, 7, 255,
+    10,  20,  30, 255, 10, 20, 30, 255, 10, 20, 30, 255,
+    200, 100, 50, 255, 0,  0,  0,  255, 7,  7,  7,  255,
 };
 static const uint8_t KNOWN_B[KNOWN_W * KNOWN_H * 4] = {
-    10, 20, 30, 255, 11, 20, 30, 0, 10, 22, 27, 128,
-    195, 100, 60, 1, 10, 20, 30, 255, 7, 7, 7, 17,
+    10, 20, 30, 255, 11, 20, 30, 0, 10, 22, 27, 128, 195, 100, 60, 1, 10, 20, 30, 255, 7, 7, 7, 17,
 };
 static const uint8_t KNOWN_BACKGROUND[3] = {10, 20, 30};
 
@@ -142,20 +141,20 @@ static void test_coverage_mismatch(void **state)
         set_rgb(a, i, 0, 0, 255, 255);
         set_rgb(b, i, 0, 0, 255, 255);
     }
-    set_rgb(b, 0, 0, 0, 254, 255);   /* one step off the background: covered in B */
-    set_rgb(a, 1, 90, 90, 90, 255);  /* covered in A only */
-    set_rgb(a, 2, 1, 2, 3, 255);     /* covered in both, different colours: no mismatch */
+    set_rgb(b, 0, 0, 0, 254, 255);  /* one step off the background: covered in B */
+    set_rgb(a, 1, 90, 90, 90, 255); /* covered in A only */
+    set_rgb(a, 2, 1, 2, 3, 255);    /* covered in both, different colours: no mismatch */
     set_rgb(b, 2, 200, 2, 3, 255);
-    set_rgb(a, 3, 5, 5, 5, 255);     /* covered in both, equal */
+    set_rgb(a, 3, 5, 5, 5, 255); /* covered in both, equal */
     set_rgb(b, 3, 5, 5, 5, 255);
-    set_rgb(b, 4, 0, 0, 255, 0);     /* background in both, only alpha differs */
+    set_rgb(b, 4, 0, 0, 255, 0); /* background in both, only alpha differs */
     lum_compare_result r;
     lum_compare_rgba(a, b, 8, 1, bg, &r);
-    assert_int_equal(r.covered_a, 3);           /* 1, 2, 3 */
-    assert_int_equal(r.covered_b, 3);           /* 0, 2, 3 */
-    assert_int_equal(r.coverage_mismatch, 2);   /* 0, 1 */
+    assert_int_equal(r.covered_a, 3);         /* 1, 2, 3 */
+    assert_int_equal(r.covered_b, 3);         /* 0, 2, 3 */
+    assert_int_equal(r.coverage_mismatch, 2); /* 0, 1 */
     assert_int_equal(lum_compare_covered_either(&r), 4);
-    assert_int_equal(r.over[0], 3);             /* 0, 1, 2; not 4 (alpha) */
+    assert_int_equal(r.over[0], 3); /* 0, 1, 2; not 4 (alpha) */
 
     /* The same images with black as the background: every pixel is covered in both. */
     lum_compare_rgba(a, b, 8, 1, (const uint8_t[3]){0, 0, 0}, &r);
@@ -197,8 +196,10 @@ static void test_large_image_no_overflow(void **state)
 static void test_heat_bins(void **state)
 {
     (void)state;
-    static const struct { int d, bin; } cases[] = {
-        {0, 0}, {1, 1}, {2, 2}, {3, 2}, {4, 3}, {7, 3}, {8, 4}, {15, 4},
+    static const struct {
+        int d, bin;
+    } cases[] = {
+        {0, 0},  {1, 1},  {2, 2},  {3, 2},  {4, 3},  {7, 3},   {8, 4},   {15, 4},
         {16, 5}, {31, 5}, {32, 6}, {63, 6}, {64, 7}, {128, 7}, {255, 7},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++)
@@ -241,8 +242,8 @@ static void test_heatmap_pixels_and_legend(void **state)
     uint8_t *rgba;
     int w, h, ew, eh;
     lum_error err = {0};
-    assert_true(lum_compare_heatmap_render(KNOWN_A, KNOWN_B, KNOWN_W, KNOWN_H, &rgba, &w, &h,
-                                           &err));
+    assert_true(
+        lum_compare_heatmap_render(KNOWN_A, KNOWN_B, KNOWN_W, KNOWN_H, &rgba, &w, &h, &err));
     lum_compare_heatmap_size(KNOWN_W, KNOWN_H, &ew, &eh);
     assert_int_equal(w, ew);
     assert_int_equal(h, eh);
@@ -382,14 +383,12 @@ static void test_cli_threshold(void **state)
     (void)state;
     write_known_images();
     char args[1200], out[8192], err[4096];
-    snprintf(args, sizeof args, "'%s/known_a.png' '%s/known_b.png' --threshold 29", tmpdir,
-             tmpdir);
+    snprintf(args, sizeof args, "'%s/known_a.png' '%s/known_b.png' --threshold 29", tmpdir, tmpdir);
     assert_int_equal(run_compare(args, out, sizeof out, err, sizeof err), 1);
     assert_string_equal(err, "lumina: max abs error 30 steps exceeds --threshold 29\n");
     assert_contains(out, "RMSE"); /* the metrics are still printed */
 
-    snprintf(args, sizeof args, "'%s/known_a.png' '%s/known_b.png' --threshold 30", tmpdir,
-             tmpdir);
+    snprintf(args, sizeof args, "'%s/known_a.png' '%s/known_b.png' --threshold 30", tmpdir, tmpdir);
     assert_int_equal(run_compare(args, out, sizeof out, err, sizeof err), 0);
     assert_string_equal(err, "");
 }
@@ -429,7 +428,9 @@ static void test_cli_bad_input(void **state)
     snprintf(want, sizeof want, "lumina: %s: cannot read PNG", text);
     assert_true(strncmp(err, want, strlen(want)) == 0);
 
-    static const char *const bad_usage[] = {"", "one.png", "a.png b.png c.png",
+    static const char *const bad_usage[] = {"",
+                                            "one.png",
+                                            "a.png b.png c.png",
                                             "a.png b.png --threshold 256",
                                             "a.png b.png --threshold",
                                             "a.png b.png --background 1,2",
@@ -451,8 +452,8 @@ static void test_cli_heatmap_file(void **state)
     write_known_images();
     char heat[512], args[1200], out[8192], err[4096];
     tmp_path(heat, sizeof heat, "heat.png");
-    snprintf(args, sizeof args, "'%s/known_a.png' '%s/known_b.png' --heatmap '%s'", tmpdir,
-             tmpdir, heat);
+    snprintf(args, sizeof args, "'%s/known_a.png' '%s/known_b.png' --heatmap '%s'", tmpdir, tmpdir,
+             heat);
     assert_int_equal(run_compare(args, out, sizeof out, err, sizeof err), 0);
     assert_contains(out, "; scale (largest channel difference, 8-bit steps): 0 black, 1 dark "
                          "purple, 2-3 indigo, 4-7 blue, 8-15 teal, 16-31 green, 32-63 "

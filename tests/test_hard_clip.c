@@ -221,8 +221,8 @@ static void test_huge_coordinates_random_w(void **state)
 static void test_quad_across_near_and_guard_band_watertight(void **state)
 {
     (void)state;
-    const lum_vec3 corner[4] = {{-300, -0.5f, 1}, {300, -0.5f, 1}, {300, -0.5f, -5},
-                                {-300, -0.5f, -5}};
+    const lum_vec3 corner[4] = {
+        {-300, -0.5f, 1}, {300, -0.5f, 1}, {300, -0.5f, -5}, {-300, -0.5f, -5}};
     lum_vec4 clip[4];
     for (int k = 0; k < 4; k++)
         clip[k] = project(corner[k]);
@@ -279,11 +279,12 @@ static void test_nonfinite_vertices_discarded(void **state)
         for (int vtx = 0; vtx < 3; vtx++)
             for (int comp = 0; comp < 4; comp++) {
                 /* the bad triangle first, then the good one, in one draw call */
-                hard_vertex v[6] = {
-                    {hard_window_to_clip(0, 0, 0.1f, 1, SIZE, SIZE), 0},
-                    {hard_window_to_clip(64, 0, 0.1f, 1, SIZE, SIZE), 0},
-                    {hard_window_to_clip(0, 64, 0.1f, 1, SIZE, SIZE), 0},
-                    good[0], good[1], good[2]};
+                hard_vertex v[6] = {{hard_window_to_clip(0, 0, 0.1f, 1, SIZE, SIZE), 0},
+                                    {hard_window_to_clip(64, 0, 0.1f, 1, SIZE, SIZE), 0},
+                                    {hard_window_to_clip(0, 64, 0.1f, 1, SIZE, SIZE), 0},
+                                    good[0],
+                                    good[1],
+                                    good[2]};
                 (&v[vtx].clip.x)[comp] = bad[b];
                 hard_target t;
                 hard_target_init(&t, SIZE, SIZE);
@@ -317,7 +318,8 @@ static double analytic_u(int px, int py)
     double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
     double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
     double d[3] = {nx, ny, -1}; /* p = s d */
-    double s = (n[0] * a[0] + n[1] * a[1] + n[2] * a[2]) / (n[0] * d[0] + n[1] * d[1] + n[2] * d[2]);
+    double s =
+        (n[0] * a[0] + n[1] * a[1] + n[2] * a[2]) / (n[0] * d[0] + n[1] * d[1] + n[2] * d[2]);
     return 0.25 * s * d[0] + 0.5 * s * d[1] - 0.125 * s * d[2];
 }
 
@@ -366,8 +368,8 @@ static void test_clip_created_attributes_perspective_correct(void **state)
                 only_cut++;
                 double d = hard_polygon_inside_distance(wx, wy, 3, x + 0.5, y + 0.5);
                 if (fabs(d) > 1.0 / 256)
-                    fail_msg("pixel (%d,%d) drawn only with the cut, %.4f px from the edge", x,
-                             y, d);
+                    fail_msg("pixel (%d,%d) drawn only with the cut, %.4f px from the edge", x, y,
+                             d);
             }
             if (!whole.count[i])
                 continue;

@@ -41,14 +41,34 @@
 
 /* ---- the reference equation, in double ---- */
 
-typedef struct { double x, y, z; } dvec3;
+typedef struct {
+    double x, y, z;
+} dvec3;
 
-static dvec3 d3(lum_vec3 v) { return (dvec3){v.x, v.y, v.z}; }
-static dvec3 dadd(dvec3 a, dvec3 b) { return (dvec3){a.x + b.x, a.y + b.y, a.z + b.z}; }
-static dvec3 dsub(dvec3 a, dvec3 b) { return (dvec3){a.x - b.x, a.y - b.y, a.z - b.z}; }
-static dvec3 dscale(dvec3 a, double s) { return (dvec3){a.x * s, a.y * s, a.z * s}; }
-static dvec3 dmul(dvec3 a, dvec3 b) { return (dvec3){a.x * b.x, a.y * b.y, a.z * b.z}; }
-static double ddot(dvec3 a, dvec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+static dvec3 d3(lum_vec3 v)
+{
+    return (dvec3){v.x, v.y, v.z};
+}
+static dvec3 dadd(dvec3 a, dvec3 b)
+{
+    return (dvec3){a.x + b.x, a.y + b.y, a.z + b.z};
+}
+static dvec3 dsub(dvec3 a, dvec3 b)
+{
+    return (dvec3){a.x - b.x, a.y - b.y, a.z - b.z};
+}
+static dvec3 dscale(dvec3 a, double s)
+{
+    return (dvec3){a.x * s, a.y * s, a.z * s};
+}
+static dvec3 dmul(dvec3 a, dvec3 b)
+{
+    return (dvec3){a.x * b.x, a.y * b.y, a.z * b.z};
+}
+static double ddot(dvec3 a, dvec3 b)
+{
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
 
 /* unit(v), or 0 for the zero vector (lighting.h: no direction, no NaN); scaled first so that
  * a denormal or a huge vector keeps its direction */
@@ -120,7 +140,10 @@ static dvec3 reference_light(const lum_light_model *lm, const lum_light *lights,
     return c;
 }
 
-static double clamp01(double v) { return v < 0 ? 0 : v > 1 ? 1 : v; }
+static double clamp01(double v)
+{
+    return v < 0 ? 0 : v > 1 ? 1 : v;
+}
 
 /* ---- a small mesh seen face-on ---- */
 
@@ -148,8 +171,8 @@ enum { MESH_QUAD, MESH_FAN };
 static small_mesh make_mesh(int kind, const lum_vec3 *normals)
 {
     small_mesh m = {0};
-    const lum_vec3 corner[4] = {{-2, -2, PLANE_Z}, {2, -2, PLANE_Z}, {2, 2, PLANE_Z},
-                                {-2, 2, PLANE_Z}};
+    const lum_vec3 corner[4] = {
+        {-2, -2, PLANE_Z}, {2, -2, PLANE_Z}, {2, 2, PLANE_Z}, {-2, 2, PLANE_Z}};
     for (int k = 0; k < 4; k++)
         m.position[k] = corner[k];
     if (kind == MESH_QUAD) {
@@ -201,8 +224,8 @@ static lum_light light_at(lum_vec4 position)
 
 /* Render the mesh with the built-in program of `shading` through lum_draw. fast: with the
  * per-draw plan a real render makes (lum_lighting_uniforms_prepare). */
-static void render_mesh(const small_mesh *mesh, const lit_setup *s, lum_shading shading,
-                        bool fast, lum_framebuffer *fb)
+static void render_mesh(const small_mesh *mesh, const lit_setup *s, lum_shading shading, bool fast,
+                        lum_framebuffer *fb)
 {
     lum_lighting_uniforms u;
     memset(&u, 0, sizeof u);
@@ -221,10 +244,16 @@ static void render_mesh(const small_mesh *mesh, const lit_setup *s, lum_shading 
     for (int k = 0; k < mesh->vertex_count; k++)
         in[k] = (lum_vertex_in){mesh->position[k], mesh->normal[k], {1, 1, 1, 1}};
     lum_draw_call call = {
-        .vertices = in, .vertex_count = mesh->vertex_count, .indices = mesh->index,
-        .triangle_count = mesh->triangle_count, .program = lum_program_lit(shading, &u),
-        .raster = LUM_RASTER_FIXED, .subpixel_bits = 8, .cull = LUM_CULL_NONE,
-        .finite_far = true, .depth = {.depth_test = true, .depth_write = true},
+        .vertices = in,
+        .vertex_count = mesh->vertex_count,
+        .indices = mesh->index,
+        .triangle_count = mesh->triangle_count,
+        .program = lum_program_lit(shading, &u),
+        .raster = LUM_RASTER_FIXED,
+        .subpixel_bits = 8,
+        .cull = LUM_CULL_NONE,
+        .finite_far = true,
+        .depth = {.depth_test = true, .depth_write = true},
     };
     assert_true(lum_framebuffer_init(fb, SIZE, SIZE, NULL));
     lum_framebuffer_clear(fb, (lum_vec4){0, 0, 0, 1});
@@ -237,8 +266,8 @@ static void render_mesh(const small_mesh *mesh, const lit_setup *s, lum_shading 
  * Phong the equation at the interpolated point with the interpolated unit vertex normals
  * (re-normalized inside reference_light), for Gouraud the clamped vertex colours
  * interpolated. */
-static dvec3 reference_pixel(const small_mesh *mesh, const lit_setup *s, lum_shading shading,
-                             int i, int j)
+static dvec3 reference_pixel(const small_mesh *mesh, const lit_setup *s, lum_shading shading, int i,
+                             int j)
 {
     double x = -2 + (i + 0.5) / 16.0, y = 2 - (j + 0.5) / 16.0;
     for (int t = 0; t < mesh->triangle_count; t++) {
@@ -258,8 +287,7 @@ static dvec3 reference_pixel(const small_mesh *mesh, const lit_setup *s, lum_sha
             if (shading == LUM_SHADING_PHONG) {
                 sum = dadd(sum, dscale(nk, l[k]));
             } else {
-                dvec3 ck = reference_light(&s->lm, s->lights, s->light_count, &s->material, pk,
-                                           nk);
+                dvec3 ck = reference_light(&s->lm, s->lights, s->light_count, &s->material, pk, nk);
                 ck = (dvec3){clamp01(ck.x), clamp01(ck.y), clamp01(ck.z)};
                 sum = dadd(sum, dscale(ck, l[k]));
             }
@@ -278,7 +306,10 @@ static const uint8_t *pixel(const lum_framebuffer *fb, int i, int j)
     return &fb->rgba[((size_t)j * fb->width + i) * 4];
 }
 
-static int to_8bit(double c) { return (int)floor(c * 255 + 0.5); }
+static int to_8bit(double c)
+{
+    return (int)floor(c * 255 + 0.5);
+}
 
 /* Render the mesh in both shading modes, each without and with the per-draw plan, and
  * compare every pixel with the reference within `tol` steps. Returns the largest difference
@@ -303,8 +334,7 @@ static int check_mesh(const char *what, const small_mesh *mesh, const lit_setup 
                         fail_msg("%s, %s%s: pixel (%d,%d) = (%d,%d,%d), reference (%.2f,%.2f,"
                                  "%.2f)",
                                  what, mi ? "phong" : "gouraud", fast ? " (planned)" : "", i, j,
-                                 got[0], got[1], got[2], want.x * 255, want.y * 255,
-                                 want.z * 255);
+                                 got[0], got[1], got[2], want.x * 255, want.y * 255, want.z * 255);
                     worst = e > worst ? e : worst;
                 }
             worst_all = worst > worst_all ? worst : worst_all;
@@ -335,8 +365,9 @@ static void test_degenerate_normals_end_to_end(void **state)
         const char *what;
         float scale; /* times the direction (0.3, 0.2, 1); 0: the zero normal */
     } cases[] = {
-        {"unit-ish", 1.0f}, {"denormal 1e-40", 1e-40f}, {"tiny 1e-30", 1e-30f},
-        {"huge 1e30", 1e30f}, {"zero", 0.0f},
+        {"unit-ish", 1.0f},     {"denormal 1e-40", 1e-40f},
+        {"tiny 1e-30", 1e-30f}, {"huge 1e30", 1e30f},
+        {"zero", 0.0f},
     };
     lit_setup s = setup_default();
     s.lm.local_viewer = true;
@@ -421,16 +452,15 @@ static void test_light_at_the_shaded_point(void **state)
         same_normals(normals, lum_vec3_make(0, 0, 1));
         small_mesh mesh = make_mesh(MESH_FAN, normals);
         char what[128];
-        snprintf(what, sizeof what, "light at the point, attenuation (%g,%g,%g)",
-                 (double)att[a][0], (double)att[a][1], (double)att[a][2]);
+        snprintf(what, sizeof what, "light at the point, attenuation (%g,%g,%g)", (double)att[a][0],
+                 (double)att[a][1], (double)att[a][2]);
         check_mesh(what, &mesh, &s, 1);
         for (int mode = 0; mode < 2; mode++) {
             lum_framebuffer fb;
             render_mesh(&mesh, &s, mode ? LUM_SHADING_PHONG : LUM_SHADING_GOURAUD, false, &fb);
             assert_int_equal(pixel(&fb, CENTRE_I, CENTRE_J)[0], at_light[a]);
             /* the neighbours, d = 1/16: continuous with it */
-            assert_true(abs(pixel(&fb, CENTRE_I + 1, CENTRE_J)[0] - at_light[a]) <= 1 ||
-                        a != 0);
+            assert_true(abs(pixel(&fb, CENTRE_I + 1, CENTRE_J)[0] - at_light[a]) <= 1 || a != 0);
             lum_framebuffer_free(&fb);
         }
     }
@@ -456,10 +486,10 @@ static void test_terminator(void **state)
         float l_z, shininess;
         int centre; /* pixel (40, 20), where x = 0.53, y = 0.72 */
     } cases[] = {
-        {LUM_SPECULAR_BLINN, false, 0.0f, 0, 0},    {LUM_SPECULAR_BLINN, false, 1e-6f, 0, 255},
-        {LUM_SPECULAR_PHONG, false, 0.0f, 0, 0},    {LUM_SPECULAR_PHONG, false, 1e-6f, 0, 255},
-        {LUM_SPECULAR_BLINN, false, 0.0f, 1, 0},    {LUM_SPECULAR_BLINN, false, 1e-6f, 1, 180},
-        {LUM_SPECULAR_PHONG, true, 0.0f, 1, 0},     {LUM_SPECULAR_PHONG, true, 1e-6f, 1, -1},
+        {LUM_SPECULAR_BLINN, false, 0.0f, 0, 0}, {LUM_SPECULAR_BLINN, false, 1e-6f, 0, 255},
+        {LUM_SPECULAR_PHONG, false, 0.0f, 0, 0}, {LUM_SPECULAR_PHONG, false, 1e-6f, 0, 255},
+        {LUM_SPECULAR_BLINN, false, 0.0f, 1, 0}, {LUM_SPECULAR_BLINN, false, 1e-6f, 1, 180},
+        {LUM_SPECULAR_PHONG, true, 0.0f, 1, 0},  {LUM_SPECULAR_PHONG, true, 1e-6f, 1, -1},
     };
     for (size_t c = 0; c < ARRAY_LEN(cases); c++) {
         lit_setup s = setup_default();
@@ -551,9 +581,8 @@ static void test_spot_cases(void **state)
         float cutoff, exponent, dot; /* dot = -L.s, realised by s = (sqrt(1 - dot^2), 0, -dot) */
         int expected;
     } cases[] = {
-        {180, 128, 0.3f, 64}, {180, 128, -1.0f, 64}, {180, 0, 0.0f, 64},
-        {90, 0, 1e-3f, 64},   {90, 0, 0.0f, 64},     {90, 0, -1e-3f, 0},
-        {60, 1, 0.501f, 32},  {60, 1, 0.499f, 0},
+        {180, 128, 0.3f, 64}, {180, 128, -1.0f, 64}, {180, 0, 0.0f, 64},  {90, 0, 1e-3f, 64},
+        {90, 0, 0.0f, 64},    {90, 0, -1e-3f, 0},    {60, 1, 0.501f, 32}, {60, 1, 0.499f, 0},
     };
     for (size_t c = 0; c < ARRAY_LEN(cases); c++) {
         lit_setup s = setup_default();
@@ -739,8 +768,8 @@ static void test_phong_reflection_behind_viewer(void **state)
         lum_vec3 normals[5];
         same_normals(normals, lum_vec3_make(1, 0, 0));
         small_mesh mesh = make_mesh(MESH_QUAD, normals);
-        check_mesh(cases[c].sm == LUM_SPECULAR_PHONG ? "R.V < 0, phong" : "R.V < 0, blinn",
-                   &mesh, &s, 1);
+        check_mesh(cases[c].sm == LUM_SPECULAR_PHONG ? "R.V < 0, phong" : "R.V < 0, blinn", &mesh,
+                   &s, 1);
         lum_framebuffer fb;
         render_mesh(&mesh, &s, LUM_SHADING_PHONG, true, &fb);
         assert_int_equal(pixel(&fb, 20, 20)[0], cases[c].expected);
@@ -762,7 +791,8 @@ static void test_renormalized_normals_11_25_degrees(void **state)
 {
     (void)state;
     const double a = 5.625 * M_PI / 180;
-    const lum_vec3 left = {(float)-sin(a), 0, (float)cos(a)}, right = {(float)sin(a), 0, (float)cos(a)};
+    const lum_vec3 left = {(float)-sin(a), 0, (float)cos(a)},
+                   right = {(float)sin(a), 0, (float)cos(a)};
     lum_vec3 normals[5] = {left, right, right, left, left};
     small_mesh mesh = make_mesh(MESH_QUAD, normals);
     lit_setup s = setup_default();
@@ -891,22 +921,22 @@ static void check_scaled_draw(void *ctx, int object_index, const lum_draw_call *
             double c1 = fabs(ddot(d3(nn), d3(t))) / (sqrt(ddot(d3(nn), d3(nn))) * tl);
             c->worst_cos = fmax(c->worst_cos, c1);
             if (c->phong) {
-                double c2 = fabs(ddot(d3(shaded_n), d3(t))) /
-                            (sqrt(ddot(d3(shaded_n), d3(shaded_n))) * tl);
+                double c2 =
+                    fabs(ddot(d3(shaded_n), d3(t))) / (sqrt(ddot(d3(shaded_n), d3(shaded_n))) * tl);
                 c->worst_cos = fmax(c->worst_cos, c2);
             }
         }
         if (!c->phong) {
             /* the analytic normal: M^-T n for M = V R S (V, R rotations, S = diag(1,1,10))
              * is V R S^-1 n: the view of the rotated (n.x, n.y, n.z / 10) */
-            lum_mat4 view = lum_mat4_look_at((lum_vec3){0, 0, 5}, (lum_vec3){0, 0, 0},
-                                             (lum_vec3){0, 1, 0});
+            lum_mat4 view =
+                lum_mat4_look_at((lum_vec3){0, 0, 5}, (lum_vec3){0, 0, 0}, (lum_vec3){0, 1, 0});
             lum_mat4 rot = lum_mat4_rotate(30, (lum_vec3){1, 1, 0});
             lum_mat4 vr = lum_mat4_mul(&view, &rot);
             lum_vec3 dir = lum_mat4_mul_direction(&vr, lum_vec3_make(n.x, n.y, n.z / 10));
             lum_vec3 p = lum_mat4_mul_point(mv, c->sphere->positions[v]);
-            dvec3 want = reference_light(&u->light_model, u->lights, u->light_count,
-                                         &u->material, d3(p), d3(dir));
+            dvec3 want = reference_light(&u->light_model, u->lights, u->light_count, &u->material,
+                                         d3(p), d3(dir));
             c->worst_colour = fmax(c->worst_colour, fabs(out[0] - clamp01(want.x)));
             c->worst_colour = fmax(c->worst_colour, fabs(out[1] - clamp01(want.y)));
         }
@@ -940,8 +970,8 @@ static void test_nonuniform_scale_normals(void **state)
         if (!lum_scene_parse(text, "scale.scene", &scene, &err))
             fail_msg("%s", err.message);
         scale_check check = {.sphere = &sphere, .phong = m == 0};
-        lum_render_request req = {.output = LUM_OUTPUT_COLOR, .before_draw = check_scaled_draw,
-                                  .ctx = &check};
+        lum_render_request req = {
+            .output = LUM_OUTPUT_COLOR, .before_draw = check_scaled_draw, .ctx = &check};
         lum_framebuffer fb;
         assert_true(lum_render_scene_with(&scene, &req, &fb, NULL, &err));
         lum_framebuffer_free(&fb);

@@ -53,8 +53,8 @@ static int64_t reference_snap(double window, int bits)
     return (int64_t)nearbyint(window * (double)((int64_t)1 << bits));
 }
 
-static void snap_triangle(const double tri[3][2], int width, int height, int bits,
-                          int64_t sx[3], int64_t sy[3])
+static void snap_triangle(const double tri[3][2], int width, int height, int bits, int64_t sx[3],
+                          int64_t sy[3])
 {
     for (int k = 0; k < 3; k++) {
         sx[k] = reference_snap(seen_window_x(tri[k][0], width), bits);
@@ -134,8 +134,8 @@ static void test_random_triangles_match_reference(void **state)
         int64_t sx[3], sy[3];
         snap_triangle(tri, 64, 64, bits, sx, sy);
         char what[160];
-        snprintf(what, sizeof what, "triangle %d (%.6f,%.6f) (%.6f,%.6f) (%.6f,%.6f) bits %d",
-                 iter, tri[0][0], tri[0][1], tri[1][0], tri[1][1], tri[2][0], tri[2][1], bits);
+        snprintf(what, sizeof what, "triangle %d (%.6f,%.6f) (%.6f,%.6f) (%.6f,%.6f) bits %d", iter,
+                 tri[0][0], tri[0][1], tri[1][0], tri[1][1], tri[2][0], tri[2][1], bits);
         bad_total += compare_with_reference(&t, sx, sy, bits, what);
     }
     hard_target_free(&t);
@@ -153,8 +153,8 @@ static void print_tightness(const char *what, lum_raster_mode mode, tightness m)
 {
     print_message("%s, %s path: %ld pixels inside, %ld missed, %ld drawn twice or more, "
                   "%ld drawn outside\n",
-                  what, mode == LUM_RASTER_FIXED ? "fixed" : "float", m.pixels, m.missed,
-                  m.doubled, m.outside);
+                  what, mode == LUM_RASTER_FIXED ? "fixed" : "float", m.pixels, m.missed, m.doubled,
+                  m.outside);
 }
 
 /* A 72 x 72 grid of 3-pixel quads, 10,368 triangles, over the rectangle [8.3, 224.3]^2 of a
@@ -208,8 +208,8 @@ static tightness draw_jittered_grid(lum_raster_mode mode)
     double hi = GRID_ORIGIN + GRID_N * GRID_CELL;
     for (int y = 0; y < GRID_SIZE; y++)
         for (int x = 0; x < GRID_SIZE; x++) {
-            bool inside = x + 0.5 > GRID_ORIGIN && x + 0.5 < hi && y + 0.5 > GRID_ORIGIN &&
-                          y + 0.5 < hi;
+            bool inside =
+                x + 0.5 > GRID_ORIGIN && x + 0.5 < hi && y + 0.5 > GRID_ORIGIN && y + 0.5 < hi;
             int c = t.count[y * GRID_SIZE + x];
             m.pixels += inside;
             m.missed += inside && c == 0;
@@ -339,10 +339,10 @@ static void test_fans_watertight(void **state)
                 for (int dy = -1; dy <= 1; dy++) {
                     int n = sizes[si];
                     hard_target_reset(&t);
-                    draw_fan(&t, n, 32.5 + dx / 256.0, 32.5 + dy / 256.0,
-                             (lum_raster_mode)mode, xy);
-                    tightness m = check_fan(&t, n, (const double(*)[2])xy,
-                                            mode == LUM_RASTER_FIXED);
+                    draw_fan(&t, n, 32.5 + dx / 256.0, 32.5 + dy / 256.0, (lum_raster_mode)mode,
+                             xy);
+                    tightness m =
+                        check_fan(&t, n, (const double(*)[2])xy, mode == LUM_RASTER_FIXED);
                     if (mode == LUM_RASTER_FIXED)
                         assert_int_equal(t.count[32 * 64 + 32], 1); /* the centre, once */
                     total.pixels += m.pixels;
@@ -475,10 +475,8 @@ static void test_one_subpixel_sliver(void **state)
     const double e = 1.0 / 256;
     static const int expected[] = {58, 0, 58, 0, 0};
     const double cases[][3][2] = {
-        {{20.5, 2}, {20.5 + e, 2}, {20.5, 60}},
-        {{20.5, 2}, {20.5 - e, 2}, {20.5, 60}},
-        {{2, 20.5}, {60, 20.5}, {2, 20.5 + e}},
-        {{2, 20.5}, {60, 20.5}, {2, 20.5 - e}},
+        {{20.5, 2}, {20.5 + e, 2}, {20.5, 60}},    {{20.5, 2}, {20.5 - e, 2}, {20.5, 60}},
+        {{2, 20.5}, {60, 20.5}, {2, 20.5 + e}},    {{2, 20.5}, {60, 20.5}, {2, 20.5 - e}},
         {{20.25, 2}, {20.25 + e, 2}, {20.25, 60}},
     };
     hard_target t;
@@ -515,8 +513,8 @@ static void test_one_subpixel_sliver(void **state)
  * triangle exactly: the new vertices are rounded to float (2^-7 px at 2^16), which moves the
  * edge inside the viewport by under a sub-pixel, and the test checks first that no pixel
  * centre of the viewport is within 8 sub-pixels of an edge (so that rounding cannot matter). */
-static void check_bound_triangle(int width, int height, bool transpose, double past,
-                                 double y_a, double y_b, bool ties)
+static void check_bound_triangle(int width, int height, bool transpose, double past, double y_a,
+                                 double y_b, bool ties)
 {
     const double G = LUM_GUARD_BAND_PIXELS;
     /* in the long axis (x, or y when transposed): A at the low bound, B at the high one */
@@ -643,8 +641,8 @@ static void draw_probe_triangle(lum_framebuffer *fb, window_probe *p, double ox,
     lum_vertex_in in[3];
     memset(in, 0, sizeof in);
     for (int k = 0; k < 3; k++) {
-        lum_vec4 c = hard_window_to_clip(tri[k][0] + ox, tri[k][1] + oy, 0.5f, 1, fb->width,
-                                         fb->height);
+        lum_vec4 c =
+            hard_window_to_clip(tri[k][0] + ox, tri[k][1] + oy, 0.5f, 1, fb->width, fb->height);
         in[k].position = (lum_vec3){c.x, c.y, c.z};
         in[k].color.x = c.w;
         in[k].normal.x = value[k];
@@ -652,9 +650,14 @@ static void draw_probe_triangle(lum_framebuffer *fb, window_probe *p, double ox,
     uint32_t idx[3] = {0, 1, 2};
     memset(p->count, 0, sizeof p->count);
     lum_draw_call call = {
-        .vertices = in, .vertex_count = 3, .indices = idx, .triangle_count = 1,
+        .vertices = in,
+        .vertex_count = 3,
+        .indices = idx,
+        .triangle_count = 1,
         .program = {probe_vs, probe_fs, p, 1, {LUM_INTERP_SMOOTH}},
-        .raster = mode, .subpixel_bits = 8, .finite_far = true,
+        .raster = mode,
+        .subpixel_bits = 8,
+        .finite_far = true,
         .depth = {.depth_test = false, .depth_write = false},
     };
     lum_stats s = {0};
@@ -717,8 +720,8 @@ static void random_depth_triangle(hard_rng *r, hard_vertex v[3])
     for (int k = 0; k < 3; k++) {
         float w = (float)hard_rng_uniform(r, 0.5, 4);
         float z = (float)hard_rng_uniform(r, 0.0, 0.999);
-        v[k].clip = hard_window_to_clip(hard_rng_uniform(r, -8, 72), hard_rng_uniform(r, -8, 72),
-                                        z, w, 64, 64);
+        v[k].clip = hard_window_to_clip(hard_rng_uniform(r, -8, 72), hard_rng_uniform(r, -8, 72), z,
+                                        w, 64, 64);
         v[k].varying = (float)k;
     }
 }
@@ -786,8 +789,7 @@ static void test_depth_independent_of_vertex_order(void **state)
             }
         }
     }
-    print_message("depth under vertex reordering: %ld of %ld fragments differ\n", differ,
-                  compared);
+    print_message("depth under vertex reordering: %ld of %ld fragments differ\n", differ, compared);
     hard_target_free(&ref);
     hard_target_free(&t);
     assert_int_equal(differ, 0);
@@ -802,7 +804,12 @@ static void test_depth_independent_of_vertex_order(void **state)
  * one's (float z/w: not z_near < z_far; reversed-Z: not z_near > z_far). */
 enum { SEP_SIZE = 32 };
 
-typedef enum { DEPTH_ZW_INFINITE, DEPTH_ZW_FAR_1E4, DEPTH_REVERSED_INFINITE, DEPTH_FORMATS } depth_format;
+typedef enum {
+    DEPTH_ZW_INFINITE,
+    DEPTH_ZW_FAR_1E4,
+    DEPTH_REVERSED_INFINITE,
+    DEPTH_FORMATS
+} depth_format;
 static const char *const depth_format_names[DEPTH_FORMATS] = {
     "float z/w, far = inf", "float z/w, far = 1e4", "reversed-Z float, far = inf"};
 
@@ -851,8 +858,8 @@ static int bleed_pixels(hard_target *a, hard_target *b, depth_format f, float ne
     for (int i = 0; i < SEP_SIZE * SEP_SIZE; i++) {
         if (!a->count[i] || !b->count[i])
             continue;
-        bool resolved = f == DEPTH_REVERSED_INFINITE ? a->depth[i] > b->depth[i]
-                                                     : a->depth[i] < b->depth[i];
+        bool resolved =
+            f == DEPTH_REVERSED_INFINITE ? a->depth[i] > b->depth[i] : a->depth[i] < b->depth[i];
         bleed += !resolved;
     }
     return bleed;

@@ -102,8 +102,9 @@ static void test_overdraw_counts_a_known_overlap(void **state)
     /* pixel i covers x in [-2 + 0.1 i, -2 + 0.1 (i+1)]: column 20 is x = 0.05, column 12 is
      * x = -0.75 (left plane only), column 27 is x = 0.75 (right plane only); row j is at
      * y = 2 - 0.1 (j + 0.5): row 20 is y = -0.05, row 15 y = 0.45, row 25 y = -0.55 */
-    const struct { int x, y, count; } probes[] = {
-        {20, 20, 2}, {17, 15, 2}, {12, 20, 1}, {27, 25, 1}, {2, 20, 0}, {20, 2, 0}};
+    const struct {
+        int x, y, count;
+    } probes[] = {{20, 20, 2}, {17, 15, 2}, {12, 20, 1}, {27, 25, 1}, {2, 20, 0}, {20, 2, 0}};
     for (size_t k = 0; k < sizeof probes / sizeof probes[0]; k++) {
         lum_vec4 want = lum_overdraw_color(probes[k].count);
         const uint8_t *p = &o[4 * (probes[k].y * 40 + probes[k].x)];

@@ -57,17 +57,38 @@ typedef struct {
     double x, y, z;
 } dvec;
 
-static dvec dv(double x, double y, double z) { return (dvec){x, y, z}; }
-static dvec dadd(dvec a, dvec b) { return dv(a.x + b.x, a.y + b.y, a.z + b.z); }
-static dvec dsub(dvec a, dvec b) { return dv(a.x - b.x, a.y - b.y, a.z - b.z); }
-static dvec dscale(dvec a, double s) { return dv(a.x * s, a.y * s, a.z * s); }
-static double ddot(dvec a, dvec b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+static dvec dv(double x, double y, double z)
+{
+    return (dvec){x, y, z};
+}
+static dvec dadd(dvec a, dvec b)
+{
+    return dv(a.x + b.x, a.y + b.y, a.z + b.z);
+}
+static dvec dsub(dvec a, dvec b)
+{
+    return dv(a.x - b.x, a.y - b.y, a.z - b.z);
+}
+static dvec dscale(dvec a, double s)
+{
+    return dv(a.x * s, a.y * s, a.z * s);
+}
+static double ddot(dvec a, dvec b)
+{
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
 static dvec dcross(dvec a, dvec b)
 {
     return dv(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
 }
-static dvec dnormalize(dvec a) { return dscale(a, 1.0 / sqrt(ddot(a, a))); }
-static dvec from_float(lum_vec3 v) { return dv(v.x, v.y, v.z); }
+static dvec dnormalize(dvec a)
+{
+    return dscale(a, 1.0 / sqrt(ddot(a, a)));
+}
+static dvec from_float(lum_vec3 v)
+{
+    return dv(v.x, v.y, v.z);
+}
 
 /* glRotate about a coordinate axis: counter-clockwise looking down the axis. */
 static dvec rotate_x(dvec p, double deg)
@@ -87,17 +108,17 @@ typedef enum { LAB_CUBE, LAB_SPHERE_09_3 } lab_shape;
 
 typedef struct {
     const char *path;
-    int width, height;             /* the lab's image size */
+    int width, height; /* the lab's image size */
     dvec eye, target, up;
     double fovy_deg;
-    dvec light;                    /* a white point light in world space */
-    double la, ld, ls;             /* its ambient, diffuse and specular (grey) */
-    double object_color[3];        /* ambient = diffuse material (the cube's; the sphere's
+    dvec light;             /* a white point light in world space */
+    double la, ld, ls;      /* its ambient, diffuse and specular (grey) */
+    double object_color[3]; /* ambient = diffuse material (the cube's; the sphere's
                                       vertex colours replace it) */
-    double specular[3];            /* the material's specular */
+    double specular[3];     /* the material's specular */
     double shininess;
-    bool per_vertex;               /* Gouraud (lit per vertex) rather than Phong */
-    bool face_normals;             /* one normal per face rather than the mesh's own */
+    bool per_vertex;   /* Gouraud (lit per vertex) rather than Phong */
+    bool face_normals; /* one normal per face rather than the mesh's own */
     lab_shape shape;
     double rotate_y_deg, rotate_x_deg; /* the cube turned about y, then about x */
 } lab;
@@ -105,20 +126,27 @@ typedef struct {
 /* Lab 09_1: cube of side 100, eye (0,0,-800), up y, fovy 45, light (0,0,-200), object colour
  * (1,0.5,0.4) as ambient, diffuse and specular; light ambient 0.2, diffuse 1, specular 0.5;
  * shininess 1; 1000x600; per fragment, face normals. */
-#define LAB09_1(file, ry, rx)                                                                \
-    {file, 1000, 600, {0, 0, -800}, {0, 0, 0}, {0, 1, 0}, 45, {0, 0, -200}, 0.2, 1, 0.5,     \
-     {1, 0.5, 0.4}, {1, 0.5, 0.4}, 1, false, true, LAB_CUBE, ry, rx}
+#define LAB09_1(file, ry, rx)                                                               \
+    {                                                                                       \
+        file, 1000, 600, {0, 0, -800}, {0, 0, 0}, {0, 1, 0}, 45, {0, 0, -200}, 0.2, 1, 0.5, \
+            {1, 0.5, 0.4}, {1, 0.5, 0.4}, 1, false, true, LAB_CUBE, ry, rx                  \
+    }
 /* Lab 09_2: the same cube, eye (0,-600,0), up z, light (400,-400,400), 1200x900;
  * shininess 100 per fragment, 1 per vertex. */
-#define LAB09_2(file, per_vertex, face)                                                      \
-    {file, 1200, 900, {0, -600, 0}, {0, 0, 0}, {0, 0, 1}, 45, {400, -400, 400}, 0.2, 1, 0.5, \
-     {1, 0.5, 0.4}, {1, 0.5, 0.4}, (per_vertex) ? 1 : 100, per_vertex, face, LAB_CUBE, 0, 0}
+#define LAB09_2(file, per_vertex, face)                                                            \
+    {                                                                                              \
+        file, 1200, 900, {0, -600, 0}, {0, 0, 0}, {0, 0, 1}, 45, {400, -400, 400}, 0.2, 1, 0.5,    \
+            {1, 0.5, 0.4}, {1, 0.5, 0.4}, (per_vertex) ? 1 : 100, per_vertex, face, LAB_CUBE, 0, 0 \
+    }
 /* Lab 09_3: the noisy sphere of radius 50 with the lab's vertex colours, eye (300,0,0), up
  * (0,0,-1), fovy 30, light (0,100,100) with ambient 0.5 (diffuse 1 and specular 1 on a white
  * specular material: the scene's stated choice); shininess 100 per fragment, 10 per vertex. */
-#define LAB09_3(file, per_vertex)                                                            \
-    {file, 1200, 900, {300, 0, 0}, {0, 0, 0}, {0, 0, -1}, 30, {0, 100, 100}, 0.5, 1, 1,      \
-     {0, 0, 0}, {1, 1, 1}, (per_vertex) ? 10 : 100, per_vertex, false, LAB_SPHERE_09_3, 0, 0}
+#define LAB09_3(file, per_vertex)                                                                 \
+    {                                                                                             \
+        file, 1200, 900, {300, 0, 0}, {0, 0, 0}, {0, 0, -1}, 30, {0, 100, 100}, 0.5, 1, 1,        \
+            {0, 0, 0}, {1, 1, 1}, (per_vertex) ? 10 : 100, per_vertex, false, LAB_SPHERE_09_3, 0, \
+            0                                                                                     \
+    }
 
 static const lab LAB_09_1 = LAB09_1("scenes/lab09_1_cube.scene", 0, 0);
 static const lab LAB_09_1_ROTATED = LAB09_1("scenes/lab09_1_cube_rotated.scene", 30, 20);
@@ -148,8 +176,14 @@ static void lab_lighting(const lab *l, dvec p, dvec n, const double color[3], do
         out[k] = l->la * color[k] + diffuse * l->ld * color[k] + specular * l->ls * l->specular[k];
 }
 
-static double clamp01(double c) { return c < 0 ? 0 : c > 1 ? 1 : c; }
-static int quantize(double c) { return (int)floor(clamp01(c) * 255 + 0.5); }
+static double clamp01(double c)
+{
+    return c < 0 ? 0 : c > 1 ? 1 : c;
+}
+static int quantize(double c)
+{
+    return (int)floor(clamp01(c) * 255 + 0.5);
+}
 
 /* ---- the lab's mesh in world space ---- */
 
@@ -161,7 +195,7 @@ typedef struct {
 typedef struct {
     world_triangle *t;
     int count;
-    dvec centre;  /* a bounding sphere, so most rays that miss skip the triangles */
+    dvec centre; /* a bounding sphere, so most rays that miss skip the triangles */
     double radius;
 } world_mesh;
 
@@ -190,8 +224,8 @@ static world_mesh lab_mesh(const lab *l)
             fail_msg("face normals: %s", err.message);
         m = &faceted;
     }
-    world_mesh w = {calloc((size_t)m->triangle_count, sizeof *w.t), m->triangle_count,
-                    dv(0, 0, 0), 0};
+    world_mesh w = {calloc((size_t)m->triangle_count, sizeof *w.t), m->triangle_count, dv(0, 0, 0),
+                    0};
     assert_non_null(w.t);
     for (int t = 0; t < m->triangle_count; t++)
         for (int k = 0; k < 3; k++) {
@@ -355,8 +389,8 @@ static void check_lab(const lab *l, int step, int min_object)
                 int e = abs(got[ch] - want[ch]);
                 worst = e > worst ? e : worst;
                 if (e > (t >= 0 ? tolerance : 0) && failures++ < 5)
-                    print_error("%s: pixel (%d, %d) channel %d is %d, expected %d\n", l->path, i,
-                                j, ch, got[ch], want[ch]);
+                    print_error("%s: pixel (%d, %d) channel %d is %d, expected %d\n", l->path, i, j,
+                                ch, got[ch], want[ch]);
             }
         }
     print_message("%s: %d object and %d background pixels checked, largest error %d step(s)\n",

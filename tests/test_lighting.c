@@ -16,8 +16,8 @@
 #include "lumina/lighting.h"
 
 /* Tolerances. */
-#define EXACT 0.0f         /* bit-exact: the value is representable and reached exactly */
-#define LIGHT_EPS 1e-6f    /* a few float roundings on values of order 1 (8 ulp at 1.7) */
+#define EXACT 0.0f               /* bit-exact: the value is representable and reached exactly */
+#define LIGHT_EPS 1e-6f          /* a few float roundings on values of order 1 (8 ulp at 1.7) */
 #define LSB_8BIT (1.0f / 255.0f) /* one step of the 8-bit framebuffer (hard-cases.md L1, L6) */
 
 #define ARRAY_LEN(a) (sizeof(a) / sizeof((a)[0]))
@@ -26,8 +26,8 @@
 
 /* ---- checks that never compare a NaN (which would trap) and say what differed ---- */
 
-static void check_near(float actual, float expected, float tol, const char *what,
-                       const char *file, int line)
+static void check_near(float actual, float expected, float tol, const char *what, const char *file,
+                       int line)
 {
     if (isfinite(actual) && fabsf(actual - expected) <= tol)
         return;
@@ -298,11 +298,9 @@ static void test_view_vector(void **state)
         lum_vec3 p, expected;
         float tol;
     } cases[] = {
-        {true, {0, 0, -2}, {0, 0, 1}, EXACT},
-        {true, {3, 0, -4}, {-0.6f, 0, 0.8f}, LIGHT_EPS},
+        {true, {0, 0, -2}, {0, 0, 1}, EXACT},  {true, {3, 0, -4}, {-0.6f, 0, 0.8f}, LIGHT_EPS},
         {true, {0, 0, 0}, {0, 0, 0}, EXACT}, /* at the eye: zero, not NaN */
-        {false, {3, 0, -4}, {0, 0, 1}, EXACT},
-        {false, {0, 0, 0}, {0, 0, 1}, EXACT},
+        {false, {3, 0, -4}, {0, 0, 1}, EXACT}, {false, {0, 0, 0}, {0, 0, 1}, EXACT},
     };
     for (size_t i = 0; i < ARRAY_LEN(cases); i++) {
         lum_light_model lm = model(LUM_SPECULAR_BLINN, true, cases[i].local, 0.2f);
@@ -338,9 +336,17 @@ static void test_specular_facing_terminator(void **state)
         {LUM_SPECULAR_PHONG, true, {1, 0, 0}, {-INV_SQRT2, 0, INV_SQRT2}, 0.0f, EXACT},
         {LUM_SPECULAR_PHONG, false, {1, 0, 0}, {-INV_SQRT2, 0, INV_SQRT2}, INV_SQRT2, LIGHT_EPS},
         /* N.L = 1e-6: R = (-1, 0, 2e-6 - 1e-6), R.V = 0.70710678 * (1 + 1e-6) = 0.70710749 */
-        {LUM_SPECULAR_PHONG, true, {1.0f, 0.0f, 1e-6f}, {-INV_SQRT2, 0, INV_SQRT2}, 0.70710749f,
+        {LUM_SPECULAR_PHONG,
+         true,
+         {1.0f, 0.0f, 1e-6f},
+         {-INV_SQRT2, 0, INV_SQRT2},
+         0.70710749f,
          LIGHT_EPS},
-        {LUM_SPECULAR_PHONG, false, {1.0f, 0.0f, 1e-6f}, {-INV_SQRT2, 0, INV_SQRT2}, 0.70710749f,
+        {LUM_SPECULAR_PHONG,
+         false,
+         {1.0f, 0.0f, 1e-6f},
+         {-INV_SQRT2, 0, INV_SQRT2},
+         0.70710749f,
          LIGHT_EPS},
         /* Light below the surface (L8), L = (0.8, 0, -0.6), N.L = -0.6. With the test: 0.
          * Without (the labs): Blinn H = (0.8, 0, 0.4)/sqrt(0.8), N.H = 0.4/0.894427 = 0.4472136. */
@@ -500,12 +506,12 @@ static void test_attenuation(void **state)
         float w, kc, kl, kq, d, expected, tol;
     } cases[] = {
         /* point lights: 1 / (kc + kl d + kq d^2) */
-        {1, 1, 0, 0, 2.0f, 1.0f, EXACT},               /* 1/1 */
-        {1, 0, 1, 0, 2.0f, 0.5f, EXACT},               /* 1/2 */
-        {1, 0, 0, 1, 2.0f, 0.25f, EXACT},              /* 1/4 */
-        {1, 1, 1, 1, 2.0f, 0.14285714f, LIGHT_EPS},    /* 1/(1+2+4) = 1/7 */
+        {1, 1, 0, 0, 2.0f, 1.0f, EXACT},                        /* 1/1 */
+        {1, 0, 1, 0, 2.0f, 0.5f, EXACT},                        /* 1/2 */
+        {1, 0, 0, 1, 2.0f, 0.25f, EXACT},                       /* 1/4 */
+        {1, 1, 1, 1, 2.0f, 0.14285714f, LIGHT_EPS},             /* 1/(1+2+4) = 1/7 */
         {1, 0.5f, 0.25f, 0.125f, 2.0f, 0.66666667f, LIGHT_EPS}, /* 1/(0.5+0.5+0.5) */
-        {1, 1, 0, 0, 0.0f, 1.0f, EXACT},               /* at the light: 1/kc */
+        {1, 1, 0, 0, 0.0f, 1.0f, EXACT},                        /* at the light: 1/kc */
         /* denominator clamped to 1e-6: 1/1e-6f = 1000000.03 -> 1e6f */
         {1, 0, 0, 0, 0.0f, 1e6f, EXACT},
         {1, 0, 1, 0, 1e-7f, 1e6f, EXACT},
@@ -575,10 +581,10 @@ static void test_spot(void **state)
         {60, 1, {0, 0, 1}, 1.0f, EXACT},
         {60, 1, {0.6f, 0, 0.8f}, 0.8f, EXACT},
         {60, 1, {0.8f, 0, 0.6f}, 0.6f, EXACT},
-        {60, 1, {0.8660254f, 0, 0.5f}, 0.5f, EXACT},  /* on the cone: 0.5 >= 0.5, inside */
+        {60, 1, {0.8660254f, 0, 0.5f}, 0.5f, EXACT},    /* on the cone: 0.5 >= 0.5, inside */
         {60, 1, {0.8710344f, 0, 0.4912f}, 0.0f, EXACT}, /* 0.4912 < 0.5: outside (the step) */
         {60, 1, {1, 0, 0}, 0.0f, EXACT},
-        {60, 1, {0, 0, -1}, 0.0f, EXACT},             /* behind the light */
+        {60, 1, {0, 0, -1}, 0.0f, EXACT}, /* behind the light */
         /* exponent 2 inside: 0.8^2 = 0.64 */
         {60, 2, {0.6f, 0, 0.8f}, 0.64f, LIGHT_EPS},
         /* cutoff 180: 1 regardless of exponent and direction */
@@ -727,7 +733,10 @@ static void test_full_sum_several_lights(void **state)
          {{0.125f, 0, 0}, {0.375f, 0.165f, 0.625f}, {0.564f, 0.5f, 0.5f}, {0.644f, 0.644f, 0.644f}},
          {1.708f, 1.309f, 1.769f}},
         {LUM_SPECULAR_PHONG,
-         {{0.125f, 0, 0}, {0.375f, 0.165f, 0.625f}, {0.564f, 0.5f, 0.5f}, {0.6024f, 0.6024f, 0.6024f}},
+         {{0.125f, 0, 0},
+          {0.375f, 0.165f, 0.625f},
+          {0.564f, 0.5f, 0.5f},
+          {0.6024f, 0.6024f, 0.6024f}},
          {1.6664f, 1.2674f, 1.7274f}},
     };
     lum_light lights[4];
@@ -735,8 +744,8 @@ static void test_full_sum_several_lights(void **state)
     lum_material m = four_lights_material();
     for (size_t i = 0; i < ARRAY_LEN(cases); i++) {
         lum_light_model lm = model(cases[i].sm, true, false, 0.25f);
-        lum_light_terms t = lum_light_evaluate_terms(&lm, lights, count, &m, V3(0, 0, 0),
-                                                     V3(0, 0, 1));
+        lum_light_terms t =
+            lum_light_evaluate_terms(&lm, lights, count, &m, V3(0, 0, 0), V3(0, 0, 1));
         assert_vec3_near(t.emission, cases[i].terms.emission, EXACT);
         assert_vec3_near(t.ambient, cases[i].terms.ambient, LIGHT_EPS);
         assert_vec3_near(t.diffuse, cases[i].terms.diffuse, LIGHT_EPS);
@@ -766,10 +775,10 @@ static void test_terms_sum_to_evaluate(void **state)
                     for (size_t n = 0; n < ARRAY_LEN(normals); n++) {
                         lum_light_model lm = model(sm ? LUM_SPECULAR_PHONG : LUM_SPECULAR_BLINN,
                                                    facing, local, 0.25f);
-                        lum_light_terms t = lum_light_evaluate_terms(&lm, lights, count, &m,
-                                                                     points[p], normals[n]);
-                        lum_vec3 c = lum_light_evaluate(&lm, lights, count, &m, points[p],
-                                                        normals[n]);
+                        lum_light_terms t =
+                            lum_light_evaluate_terms(&lm, lights, count, &m, points[p], normals[n]);
+                        lum_vec3 c =
+                            lum_light_evaluate(&lm, lights, count, &m, points[p], normals[n]);
                         lum_vec3 s = lum_light_terms_sum(&t);
                         assert_vec3_same(c, s);
                         /* ((e + a) + d) + s, in that order */
@@ -832,7 +841,7 @@ static void test_degenerate_normals(void **state)
         bool nan_input = isnan(none[i].x) || isnan(none[i].y) || isnan(none[i].z);
         for (int facing = 0; facing <= 1; facing++) { /* no specular even without the test */
             lm.specular_facing = facing;
-            m.shininess = facing ? 16.0f : 0.0f;  /* s = 0 must not sneak in a 0^0 = 1 */
+            m.shininess = facing ? 16.0f : 0.0f; /* s = 0 must not sneak in a 0^0 = 1 */
             if (nan_input)
                 fedisableexcept(FE_INVALID);
             lum_light_terms t = lum_light_evaluate_terms(&lm, &l, 1, &m, p, none[i]);
@@ -857,11 +866,7 @@ static void test_light_at_shaded_point(void **state)
     static const struct {
         float kc, kl, kq, ambient;
     } cases[] = {
-        {1, 0, 0, 0.5f},
-        {0, 1, 0, 0.5e6f},
-        {0, 0, 1, 0.5e6f},
-        {0, 0, 0, 0.5e6f},
-        {2, 1, 1, 0.25f},
+        {1, 0, 0, 0.5f}, {0, 1, 0, 0.5e6f}, {0, 0, 1, 0.5e6f}, {0, 0, 0, 0.5e6f}, {2, 1, 1, 0.25f},
     };
     lum_vec3 p = V3(1, 2, 3), n = V3(0, 0, 1);
     lum_material m = black_material();
@@ -870,8 +875,8 @@ static void test_light_at_shaded_point(void **state)
     for (size_t i = 0; i < ARRAY_LEN(cases); i++)
         for (int facing = 0; facing <= 1; facing++)
             for (int sm = 0; sm <= 1; sm++) {
-                lum_light_model lm = model(sm ? LUM_SPECULAR_PHONG : LUM_SPECULAR_BLINN, facing,
-                                           true, 0.0f);
+                lum_light_model lm =
+                    model(sm ? LUM_SPECULAR_PHONG : LUM_SPECULAR_BLINN, facing, true, 0.0f);
                 lum_light l = light_at(V4(p.x, p.y, p.z, 1));
                 l.ambient = V3(0.5f, 0.5f, 0.5f);
                 l.diffuse = l.specular = V3(1, 1, 1);

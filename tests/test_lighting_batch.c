@@ -43,8 +43,8 @@ static lum_light random_light(int kind)
 {
     lum_light l = lum_light_default(1);
     bool directional = kind & 1, spot = kind & 2, attenuated = kind & 4, no_specular = kind & 8;
-    l.position = lum_vec4_make(uniform(-3, 3), uniform(-3, 3), uniform(-2, 4),
-                               directional ? 0.0f : 1.0f);
+    l.position =
+        lum_vec4_make(uniform(-3, 3), uniform(-3, 3), uniform(-2, 4), directional ? 0.0f : 1.0f);
     l.ambient = kind & 16 ? lum_vec3_splat(0.0f) : random_colour();
     l.diffuse = random_colour();
     l.specular = no_specular ? lum_vec3_splat(0.0f) : random_colour();
@@ -83,13 +83,13 @@ static void check_batch_equals_scalar(const lum_light_model *lm, const lum_light
     float r[LUM_LIGHT_BATCH], g[LUM_LIGHT_BATCH], b[LUM_LIGHT_BATCH];
     lum_light_evaluate_batch(&plan, n, px, py, pz, nx, ny, nz, r, g, b);
     for (int i = 0; i < n; i++) {
-        lum_vec3 c = lum_light_evaluate(lm, lights, light_count, m,
-                                        lum_vec3_make(px[i], py[i], pz[i]),
-                                        lum_vec3_make(nx[i], ny[i], nz[i]));
+        lum_vec3 c =
+            lum_light_evaluate(lm, lights, light_count, m, lum_vec3_make(px[i], py[i], pz[i]),
+                               lum_vec3_make(nx[i], ny[i], nz[i]));
         if (!same_bits(c.x, r[i]) || !same_bits(c.y, g[i]) || !same_bits(c.z, b[i])) {
             print_error("fragment %d of %d: batch (%.9g, %.9g, %.9g), scalar (%.9g, %.9g, %.9g)\n",
-                        i, n, (double)r[i], (double)g[i], (double)b[i], (double)c.x,
-                        (double)c.y, (double)c.z);
+                        i, n, (double)r[i], (double)g[i], (double)b[i], (double)c.x, (double)c.y,
+                        (double)c.z);
             fail();
         }
     }
@@ -145,9 +145,9 @@ static void test_batch_equals_scalar_hard_lanes(void **state)
     m.shininess = 16;
     lum_light lights[3];
     lights[0] = random_light(4);                     /* point, attenuated */
-    lights[0].position = lum_vec4_make(0, 0, -2, 1);  /* at lane 5's point */
+    lights[0].position = lum_vec4_make(0, 0, -2, 1); /* at lane 5's point */
     lights[1] = random_light(1);                     /* directional */
-    lights[1].position = lum_vec4_make(0, 0, -1, 0);  /* L = (0,0,-1): L + V = 0 at lane 6 */
+    lights[1].position = lum_vec4_make(0, 0, -1, 0); /* L = (0,0,-1): L + V = 0 at lane 6 */
     lights[2] = random_light(2);                     /* spot */
     float px[] = {0.1f, 0.2f, 0.3f, 0.4f, 0.5f, 0.0f, 0.0f, 0.0f, 1.0f};
     float py[] = {0.1f, 0.1f, 0.1f, 0.1f, 0.1f, 0.0f, 0.0f, 0.0f, 1.0f};
@@ -170,7 +170,8 @@ static void test_pow_unit_error_and_exact_cases(void **state)
     double worst = 0;
     for (int i = 0; i <= 4000; i++) {
         float x = (float)i / 4000.0f;
-        static const float exponents[] = {0.25f, 0.5f, 1.5f, 2, 3, 5, 8, 10, 16, 32, 64, 100, 128, 1000};
+        static const float exponents[] = {0.25f, 0.5f, 1.5f, 2,  3,   5,   8,
+                                          10,    16,   32,   64, 100, 128, 1000};
         for (size_t k = 0; k < sizeof exponents / sizeof exponents[0]; k++) {
             double exact = pow((double)x, (double)exponents[k]);
             if (exact < 1e-3)
@@ -181,14 +182,14 @@ static void test_pow_unit_error_and_exact_cases(void **state)
     }
     print_message("lum_pow_unit: largest relative error %.3g over results above 1e-3\n", worst);
     assert_true(worst < 2e-6);
-    assert_true(lum_pow_unit(0.0f, 0.0f) == 1.0f);  /* GL: 0^0 = 1 */
+    assert_true(lum_pow_unit(0.0f, 0.0f) == 1.0f); /* GL: 0^0 = 1 */
     assert_true(lum_pow_unit(0.3f, 0.0f) == 1.0f);
     assert_true(lum_pow_unit(0.0f, 5.0f) == 0.0f);
     assert_true(lum_pow_unit(1.0f, 1e30f) == 1.0f);
     assert_true(lum_pow_unit(0.7f, 1.0f) == 0.7f);
     assert_true(lum_pow_unit(0.999f, 1e30f) == 0.0f); /* underflows cleanly */
     assert_true(lum_pow_unit(0.5f, 3.0e38f) == 0.0f);
-    assert_true(lum_pow_unit(1e-39f, 2.0f) == 0.0f);  /* below 2^-126: 0, never a denormal */
+    assert_true(lum_pow_unit(1e-39f, 2.0f) == 0.0f); /* below 2^-126: 0, never a denormal */
     assert_true(lum_cosine_power(1.0000001f, 1e30f) == 1.0f); /* clamped first */
 }
 

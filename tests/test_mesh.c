@@ -320,8 +320,7 @@ static void test_sphere_lab09_colors_follow_the_formula(void **state)
     const int parallels = 30, meridians = 30;
     lum_mesh m;
     lum_error err = {0};
-    assert_true(
-        lum_mesh_sphere(&m, 50.0f, parallels, meridians, 0.0f, LUM_NOISE_RADIAL, 1, &err));
+    assert_true(lum_mesh_sphere(&m, 50.0f, parallels, meridians, 0.0f, LUM_NOISE_RADIAL, 1, &err));
     assert_null(m.colors);
     assert_true(lum_mesh_sphere_lab09_colors(&m, parallels, meridians, &err));
     assert_non_null(m.colors);
@@ -459,8 +458,11 @@ typedef struct {
 } bad_case;
 
 /* One builder call with a bad parameter, as a function the table below can hold. */
-#define BAD(name, call)                                                                    \
-    static bool name(lum_mesh *m, lum_error *err) { return call; }
+#define BAD(name, call)                           \
+    static bool name(lum_mesh *m, lum_error *err) \
+    {                                             \
+        return call;                              \
+    }
 BAD(cube_zero, lum_mesh_cube(m, 0.0f, err))
 BAD(cube_nan, lum_mesh_cube(m, NAN, err))
 BAD(cube_inf, lum_mesh_cube(m, INFINITY, err))
@@ -603,9 +605,9 @@ static void test_face_normal_of_a_right_triangle(void **state)
     assert_true(vec3_equal(lum_face_normal(o, y, x), lum_vec3_make(0, 0, -1)));
     assert_true(vec3_equal(lum_face_normal(y, o, x), lum_vec3_make(0, 0, 1)));
     /* a 3-4-5 right triangle in the x = 2 plane, legs along y and z: +x */
-    assert_vec3_near(lum_face_normal(lum_vec3_make(2, 0, 0), lum_vec3_make(2, 3, 0),
-                                     lum_vec3_make(2, 0, 4)),
-                     lum_vec3_make(1, 0, 0), 0.0f);
+    assert_vec3_near(
+        lum_face_normal(lum_vec3_make(2, 0, 0), lum_vec3_make(2, 3, 0), lum_vec3_make(2, 0, 4)),
+        lum_vec3_make(1, 0, 0), 0.0f);
     /* degenerate (collinear, or repeated corners): zero */
     assert_true(vec3_equal(lum_face_normal(o, x, lum_vec3_make(2, 0, 0)), lum_vec3_splat(0)));
     assert_true(vec3_equal(lum_face_normal(x, x, y), lum_vec3_splat(0)));

@@ -23,8 +23,8 @@ static void assert_vec3_near(lum_vec3 a, lum_vec3 e, float tolerance)
 {
     if (!(fabsf(a.x - e.x) <= tolerance && fabsf(a.y - e.y) <= tolerance &&
           fabsf(a.z - e.z) <= tolerance))
-        fail_msg("(%.9g, %.9g, %.9g) differs from (%.9g, %.9g, %.9g) by more than %g",
-                 (double)a.x, (double)a.y, (double)a.z, (double)e.x, (double)e.y, (double)e.z,
+        fail_msg("(%.9g, %.9g, %.9g) differs from (%.9g, %.9g, %.9g) by more than %g", (double)a.x,
+                 (double)a.y, (double)a.z, (double)e.x, (double)e.y, (double)e.z,
                  (double)tolerance);
 }
 
@@ -312,8 +312,7 @@ static bool check_bad_file(const char *path)
     if (!ok)
         print_error("%s: got status %d %s:%d:%d: %s (mesh %s), expected %s:%d:%d: %s\n", path,
                     err.status, err.file, err.line, err.column, err.message,
-                    m.positions || mat ? "not empty" : "empty", file, e.line, e.column,
-                    e.message);
+                    m.positions || mat ? "not empty" : "empty", file, e.line, e.column, e.message);
     return ok;
 }
 

@@ -115,15 +115,15 @@ static void test_failed_write_keeps_the_old_file(void **state)
         int status = render_limited(out, NULL, limits[i], err, sizeof err);
         if (status != 1 || !cli_one_diagnostic(err, out))
             fail_msg("write limited to %ld bytes: status %d, stderr '%s'; wanted status 1 and "
-                     "one 'lumina: %s: ...' line", limits[i], status, err, out);
+                     "one 'lumina: %s: ...' line",
+                     limits[i], status, err, out);
         size_t size = 0;
         char *now = cli_read_file(out, &size);
         if (!now || size != sizeof old || memcmp(now, old, size) != 0)
             fail_msg("write limited to %ld bytes: the old file changed", limits[i]);
         free(now);
         if (cli_count_entries(dir, "") != 1)
-            fail_msg("write limited to %ld bytes: a temporary file was left in %s", limits[i],
-                     dir);
+            fail_msg("write limited to %ld bytes: a temporary file was left in %s", limits[i], dir);
     }
 }
 
@@ -133,8 +133,8 @@ static char *render_bytes(const char *name, const char *threads, size_t *size)
     snprintf(out, sizeof out, "%s/%s.png", tmpdir, name);
     int status = render_limited(out, threads, 0, err, sizeof err);
     if (status != 0)
-        fail_msg("render (--threads %s): status %d, '%s'", threads ? threads : "default",
-                 status, err);
+        fail_msg("render (--threads %s): status %d, '%s'", threads ? threads : "default", status,
+                 err);
     char *data = cli_read_file(out, size);
     assert_non_null(data);
     return data;
@@ -146,8 +146,8 @@ static void test_same_scene_same_bytes(void **state)
     (void)state;
     size_t n0 = 0;
     char *first = render_bytes("first", NULL, &n0);
-    const char *runs[][2] = {{"second", NULL}, {"t1", "1"}, {"t2", "2"}, {"t3", "3"},
-                             {"t8", "8"}, {"t8again", "8"}};
+    const char *runs[][2] = {{"second", NULL}, {"t1", "1"}, {"t2", "2"},
+                             {"t3", "3"},      {"t8", "8"}, {"t8again", "8"}};
     for (size_t i = 0; i < sizeof runs / sizeof runs[0]; i++) {
         size_t n = 0;
         char *again = render_bytes(runs[i][0], runs[i][1], &n);

@@ -111,9 +111,15 @@ static void draw_window_triangles(target *t, const double (*xy)[2], int triangle
         idx[i] = (uint32_t)i;
     }
     lum_draw_call call = {
-        .vertices = v, .vertex_count = n, .indices = idx, .triangle_count = triangle_count,
-        .program = counting_program(&t->u, LUM_INTERP_SMOOTH), .raster = mode,
-        .subpixel_bits = bits, .cull = LUM_CULL_NONE, .finite_far = true,
+        .vertices = v,
+        .vertex_count = n,
+        .indices = idx,
+        .triangle_count = triangle_count,
+        .program = counting_program(&t->u, LUM_INTERP_SMOOTH),
+        .raster = mode,
+        .subpixel_bits = bits,
+        .cull = LUM_CULL_NONE,
+        .finite_far = true,
         .depth = {.depth_test = false, .depth_write = false},
     };
     lum_stats stats = {0};
@@ -142,9 +148,9 @@ static void test_snap_ties_to_even(void **state)
     assert_int_equal(lum_snap(2.5 / 256, 8), 2);
     assert_int_equal(lum_snap(-0.5 / 256, 8), 0);
     assert_int_equal(lum_snap(-1.5 / 256, 8), -2);
-    assert_int_equal(lum_snap(3.0 + 1.0 / 512, 8), 768);   /* 768.5 -> 768 */
+    assert_int_equal(lum_snap(3.0 + 1.0 / 512, 8), 768);    /* 768.5 -> 768 */
     assert_int_equal(lum_snap(-7.0 - 3.0 / 512, 8), -1794); /* -1793.5 -> -1794 */
-    assert_int_equal(lum_snap(10.3, 4), 165);              /* 164.8 -> 165 */
+    assert_int_equal(lum_snap(10.3, 4), 165);               /* 164.8 -> 165 */
 }
 
 /* The float path (unsnapped single-precision edge functions) on 2000 seeded triangles whose
@@ -153,8 +159,7 @@ static void test_snap_ties_to_even(void **state)
  * edge but not on it (float rounding of E near 0; the count of such disagreements is
  * printed). Centres exactly on an edge (distance 0, exact in double on this grid) must
  * follow the top-left rule like the fixed path. */
-static double distance_to_segment_line(const double a[2], const double b[2], double px,
-                                       double py)
+static double distance_to_segment_line(const double a[2], const double b[2], double px, double py)
 {
     double dx = b[0] - a[0], dy = b[1] - a[1];
     return fabs(dx * (py - a[1]) - dy * (px - a[0])) / hypot(dx, dy);
@@ -170,10 +175,10 @@ static void test_float_path_matches_reference_away_from_edges(void **state)
         double tri[3][2];
         for (int k = 0; k < 3; k++)
             for (int c = 0; c < 2; c++)
-                tri[k][c] = iter % 4 == 0 /* on pixel centres: edges through centres, ties */
-                                ? floor(32 + ((rand() % 20001) / 10000.0 - 1.0) * scale) + 0.5
-                                : floor((32 + ((rand() % 20001) / 10000.0 - 1.0) * scale) * 256) /
-                                      256;
+                tri[k][c] =
+                    iter % 4 == 0 /* on pixel centres: edges through centres, ties */
+                        ? floor(32 + ((rand() % 20001) / 10000.0 - 1.0) * scale) + 0.5
+                        : floor((32 + ((rand() % 20001) / 10000.0 - 1.0) * scale) * 256) / 256;
         target t;
         target_init(&t, W, H);
         draw_window_triangles(&t, tri, 1, LUM_RASTER_FLOAT, 8);
@@ -189,7 +194,8 @@ static void test_float_path_matches_reference_away_from_edges(void **state)
                     continue;
                 double d = 1e9;
                 for (int k = 0; k < 3; k++)
-                    d = fmin(d, distance_to_segment_line(tri[k], tri[(k + 1) % 3], x + 0.5, y + 0.5));
+                    d = fmin(d,
+                             distance_to_segment_line(tri[k], tri[(k + 1) % 3], x + 0.5, y + 0.5));
                 if (d > 0.01 || d == 0.0)
                     fail_msg("float path, triangle %d: pixel (%d,%d) drawn %d times, reference "
                              "%d, %.4f px from the nearest edge",
@@ -220,9 +226,14 @@ static void test_depth_test_less(void **state)
         }
         uint32_t idx[6] = {0, 1, 2, 3, 4, 5};
         lum_draw_call call = {
-            .vertices = v, .vertex_count = 6, .indices = idx, .triangle_count = 2,
-            .program = counting_program(&t.u, LUM_INTERP_FLAT), .raster = LUM_RASTER_FIXED,
-            .subpixel_bits = 8, .finite_far = true,
+            .vertices = v,
+            .vertex_count = 6,
+            .indices = idx,
+            .triangle_count = 2,
+            .program = counting_program(&t.u, LUM_INTERP_FLAT),
+            .raster = LUM_RASTER_FIXED,
+            .subpixel_bits = 8,
+            .finite_far = true,
             .depth = {.depth_test = true, .depth_write = true},
         };
         lum_stats stats = {0};
@@ -283,9 +294,14 @@ static void test_near_plane_clipping(void **state)
         uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
         target *t = pass == 0 ? &a : &b;
         lum_draw_call call = {
-            .vertices = v, .vertex_count = n, .indices = idx, .triangle_count = n - 2,
-            .program = counting_program(&t->u, LUM_INTERP_SMOOTH), .raster = LUM_RASTER_FIXED,
-            .subpixel_bits = 8, .finite_far = true,
+            .vertices = v,
+            .vertex_count = n,
+            .indices = idx,
+            .triangle_count = n - 2,
+            .program = counting_program(&t->u, LUM_INTERP_SMOOTH),
+            .raster = LUM_RASTER_FIXED,
+            .subpixel_bits = 8,
+            .finite_far = true,
             .depth = {.depth_test = false, .depth_write = false},
         };
         piece_count pc = {0};
@@ -329,17 +345,22 @@ static void test_cull_modes(void **state)
         in[k] = window_vertex(ccw[k][0], ccw[k][1], 0.5f, 1, 0, 8, 8);
         cv[k].position = (lum_vec4){in[k].position.x, in[k].position.y, in[k].position.z, 1};
     }
-    assert_int_equal(lum_setup(&st, &cv[0], &cv[1], &cv[2], cv[2].varyings, 8, 8,
-                               LUM_RASTER_FIXED, 8, LUM_CULL_NONE), LUM_SETUP_OK);
+    assert_int_equal(lum_setup(&st, &cv[0], &cv[1], &cv[2], cv[2].varyings, 8, 8, LUM_RASTER_FIXED,
+                               8, LUM_CULL_NONE),
+                     LUM_SETUP_OK);
     assert_true(st.front_facing);
-    assert_int_equal(lum_setup(&st, &cv[0], &cv[1], &cv[2], cv[2].varyings, 8, 8,
-                               LUM_RASTER_FIXED, 8, LUM_CULL_FRONT), LUM_SETUP_CULLED);
-    assert_int_equal(lum_setup(&st, &cv[0], &cv[1], &cv[2], cv[2].varyings, 8, 8,
-                               LUM_RASTER_FIXED, 8, LUM_CULL_BACK), LUM_SETUP_OK);
-    assert_int_equal(lum_setup(&st, &cv[0], &cv[2], &cv[1], cv[1].varyings, 8, 8,
-                               LUM_RASTER_FIXED, 8, LUM_CULL_BACK), LUM_SETUP_CULLED);
-    assert_int_equal(lum_setup(&st, &cv[0], &cv[2], &cv[1], cv[1].varyings, 8, 8,
-                               LUM_RASTER_FLOAT, 8, LUM_CULL_BACK), LUM_SETUP_CULLED);
+    assert_int_equal(lum_setup(&st, &cv[0], &cv[1], &cv[2], cv[2].varyings, 8, 8, LUM_RASTER_FIXED,
+                               8, LUM_CULL_FRONT),
+                     LUM_SETUP_CULLED);
+    assert_int_equal(lum_setup(&st, &cv[0], &cv[1], &cv[2], cv[2].varyings, 8, 8, LUM_RASTER_FIXED,
+                               8, LUM_CULL_BACK),
+                     LUM_SETUP_OK);
+    assert_int_equal(lum_setup(&st, &cv[0], &cv[2], &cv[1], cv[1].varyings, 8, 8, LUM_RASTER_FIXED,
+                               8, LUM_CULL_BACK),
+                     LUM_SETUP_CULLED);
+    assert_int_equal(lum_setup(&st, &cv[0], &cv[2], &cv[1], cv[1].varyings, 8, 8, LUM_RASTER_FLOAT,
+                               8, LUM_CULL_BACK),
+                     LUM_SETUP_CULLED);
 }
 
 int main(void)

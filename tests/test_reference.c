@@ -96,17 +96,40 @@ static const char HAND_SCENE[] =
 
 enum { HAND_SIZE = 101 };
 
-typedef struct { double x, y, z; } v3;
-static v3 v3_make(double x, double y, double z) { return (v3){x, y, z}; }
-static double dot(v3 a, v3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-static v3 sub(v3 a, v3 b) { return v3_make(a.x - b.x, a.y - b.y, a.z - b.z); }
-static v3 add(v3 a, v3 b) { return v3_make(a.x + b.x, a.y + b.y, a.z + b.z); }
-static v3 scale(v3 a, double s) { return v3_make(a.x * s, a.y * s, a.z * s); }
-static v3 unit(v3 a) { return scale(a, 1.0 / sqrt(dot(a, a))); }
+typedef struct {
+    double x, y, z;
+} v3;
+static v3 v3_make(double x, double y, double z)
+{
+    return (v3){x, y, z};
+}
+static double dot(v3 a, v3 b)
+{
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+static v3 sub(v3 a, v3 b)
+{
+    return v3_make(a.x - b.x, a.y - b.y, a.z - b.z);
+}
+static v3 add(v3 a, v3 b)
+{
+    return v3_make(a.x + b.x, a.y + b.y, a.z + b.z);
+}
+static v3 scale(v3 a, double s)
+{
+    return v3_make(a.x * s, a.y * s, a.z * s);
+}
+static v3 unit(v3 a)
+{
+    return scale(a, 1.0 / sqrt(dot(a, a)));
+}
 
 static const v3 HAND_CENTRE = {0.0, 0.0, -3.0};
 
-static double tan20(void) { return tan(20.0 * PI / 180.0); }
+static double tan20(void)
+{
+    return tan(20.0 * PI / 180.0);
+}
 
 /* The eye-space point of the sphere seen at pixel (i, j)'s centre; false on a miss. */
 static bool hand_hit(int i, int j, v3 *p)
@@ -154,8 +177,8 @@ static void assert_pixel_near(const lum_framebuffer *fb, int i, int j, const int
     const uint8_t *got = pixel(fb, i, j);
     for (int c = 0; c < 3; c++)
         if (abs(got[c] - want[c]) > tolerance)
-            fail_msg("pixel (%d, %d) channel %d: %d, the equation gives %d (tolerance %d)", i, j,
-                     c, got[c], want[c], tolerance);
+            fail_msg("pixel (%d, %d) channel %d: %d, the equation gives %d (tolerance %d)", i, j, c,
+                     got[c], want[c], tolerance);
 }
 
 /* The centre of the highlight is where n = H = normalize(L + V): there n.L = H.L =
@@ -285,10 +308,10 @@ static void test_samples_average_partial_coverage(void **state)
         const int inside[3] = {255, 191, 51}, edge[3] = {153, 121, 51}, corner[3] = {102, 86, 51},
                   outside[3] = {51, 51, 51};
         assert_pixel_near(&fb, 30, 30, inside, 0);
-        assert_pixel_near(&fb, 16, 30, edge, 0);  /* left edge */
-        assert_pixel_near(&fb, 48, 30, edge, 0);  /* right edge */
-        assert_pixel_near(&fb, 30, 16, edge, 0);  /* top edge */
-        assert_pixel_near(&fb, 30, 48, edge, 0);  /* bottom edge */
+        assert_pixel_near(&fb, 16, 30, edge, 0); /* left edge */
+        assert_pixel_near(&fb, 48, 30, edge, 0); /* right edge */
+        assert_pixel_near(&fb, 30, 16, edge, 0); /* top edge */
+        assert_pixel_near(&fb, 30, 48, edge, 0); /* bottom edge */
         assert_pixel_near(&fb, 16, 16, corner, 0);
         assert_pixel_near(&fb, 48, 48, corner, 0);
         assert_pixel_near(&fb, 15, 30, outside, 0);
@@ -314,16 +337,16 @@ static void test_samples_interior_unchanged(void **state)
 
 /* ---- analytic against mesh ---- */
 
-#define SPHERE_SCENE_HEAD                                                                    \
-    "size 96 96\n"                                                                           \
-    "background 0.05 0.05 0.08\n"                                                            \
-    "specular blinn\n"                                                                       \
-    "camera {\n  eye 0 0 3.2\n  target 0 0 0\n  up 0 1 0\n  perspective 45 0.5 20\n}\n"      \
-    "light_model {\n  ambient 0.2\n  viewer local\n  facing on\n}\n"                         \
-    "light {\n  position 2 2.5 3 1\n  ambient 0.05\n  diffuse 1\n  specular 1\n}\n"          \
-    "light {\n  position -1 0.5 1 0\n  diffuse 0.3 0.35 0.5\n  specular 0.3\n}\n"            \
-    "light {\n  position 0 3 1 1\n  spot 0 -1 -0.3 25 8\n  diffuse 0.9 0.8 0.6\n"            \
-    "  specular 0.5\n  attenuation 1 0.1 0.02\n}\n"                                          \
+#define SPHERE_SCENE_HEAD                                                               \
+    "size 96 96\n"                                                                      \
+    "background 0.05 0.05 0.08\n"                                                       \
+    "specular blinn\n"                                                                  \
+    "camera {\n  eye 0 0 3.2\n  target 0 0 0\n  up 0 1 0\n  perspective 45 0.5 20\n}\n" \
+    "light_model {\n  ambient 0.2\n  viewer local\n  facing on\n}\n"                    \
+    "light {\n  position 2 2.5 3 1\n  ambient 0.05\n  diffuse 1\n  specular 1\n}\n"     \
+    "light {\n  position -1 0.5 1 0\n  diffuse 0.3 0.35 0.5\n  specular 0.3\n}\n"       \
+    "light {\n  position 0 3 1 1\n  spot 0 -1 -0.3 25 8\n  diffuse 0.9 0.8 0.6\n"       \
+    "  specular 0.5\n  attenuation 1 0.1 0.02\n}\n"                                     \
     "material clay {\n  diffuse 0.8 0.45 0.3\n  specular 0.6\n  shininess 32\n}\n"
 
 static void sphere_scene(char *out, size_t size, int parallels, const char *extra)
@@ -541,14 +564,14 @@ static void test_degenerate_scenes_no_nan(void **state)
 {
     (void)state;
     const char *objects[] = {
-        "object sphere {\n  radius 2\n}\n",                                  /* camera inside */
-        "object sphere {\n  radius 1\n  translate 0 0 3.95\n}\n",            /* cut by near */
-        "object plane {\n  size 2\n  rotate 90 0 1 0\n}\n",                  /* edge-on */
-        "object sphere {\n  scale 1 1e-30 1\n}\n",                           /* squashed */
-        "object cylinder {\n  caps off\n  height 3\n}\n",                    /* along its axis */
-        "object cylinder {\n  radius 0.5\n  height 7.9\n}\n",                /* reaching the eye */
-        "object cube {\n  size 9.5\n}\n",                                    /* the eye inside */
-        "object sphere {\n  parallels 2\n  meridians 3\n}\n",                /* tiny mesh */
+        "object sphere {\n  radius 2\n}\n",                       /* camera inside */
+        "object sphere {\n  radius 1\n  translate 0 0 3.95\n}\n", /* cut by near */
+        "object plane {\n  size 2\n  rotate 90 0 1 0\n}\n",       /* edge-on */
+        "object sphere {\n  scale 1 1e-30 1\n}\n",                /* squashed */
+        "object cylinder {\n  caps off\n  height 3\n}\n",         /* along its axis */
+        "object cylinder {\n  radius 0.5\n  height 7.9\n}\n",     /* reaching the eye */
+        "object cube {\n  size 9.5\n}\n",                         /* the eye inside */
+        "object sphere {\n  parallels 2\n  meridians 3\n}\n",     /* tiny mesh */
     };
     const char *culls[] = {"none", "back", "front"};
     for (size_t k = 0; k < sizeof objects / sizeof objects[0]; k++)
@@ -644,9 +667,9 @@ static void test_cli_reference(void **state)
     free(rgba);
     remove(png);
 
-    const char *bad[] = {"--reference --samples 17", "--reference --samples 0",
-                         "--samples 2", "--reference --aov normal",
-                         "--reference-mesh --probe 1,1", "--reference --stats"};
+    const char *bad[] = {
+        "--reference --samples 17", "--reference --samples 0",      "--samples 2",
+        "--reference --aov normal", "--reference-mesh --probe 1,1", "--reference --stats"};
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
         snprintf(cmd, sizeof cmd, "'%s' render %s --size 8x8 %s -o '%s'", cli_lumina(), scene,
                  bad[k], png);

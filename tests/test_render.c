@@ -39,14 +39,20 @@ static void render_text(const char *text, lum_framebuffer *fb)
 }
 
 /* A 64x64 view of the square [-2,2]^2 in z = 0 (a plane of side 4, facing +z). */
-#define PLANE_SCENE_HEAD                                                                     \
-    "size 64 64\n"                                                                           \
-    "background 0.1 0.2 0.3\n"                                                               \
-    "camera {\n  eye 0 0 5\n  target 0 0 0\n  up 0 1 0\n"                                    \
+#define PLANE_SCENE_HEAD                                  \
+    "size 64 64\n"                                        \
+    "background 0.1 0.2 0.3\n"                            \
+    "camera {\n  eye 0 0 5\n  target 0 0 0\n  up 0 1 0\n" \
     "  orthographic -2 2 -2 2 1 10\n}\n"
 
-static double world_x(int i) { return -2.0 + 4.0 * (i + 0.5) / 64.0; }
-static double world_y(int j) { return 2.0 - 4.0 * (j + 0.5) / 64.0; }
+static double world_x(int i)
+{
+    return -2.0 + 4.0 * (i + 0.5) / 64.0;
+}
+static double world_y(int j)
+{
+    return 2.0 - 4.0 * (j + 0.5) / 64.0;
+}
 
 /* Background where nothing is drawn: 0.1, 0.2, 0.3 -> 26, 51, 77 (exact). */
 static void test_background(void **state)
@@ -104,13 +110,13 @@ static double expected_plane(double x, double y, double lx, double ly, double lz
     return c > 1 ? 1 : c;
 }
 
-#define HIGHLIGHT_SCENE(shading)                                                             \
-    PLANE_SCENE_HEAD "shading " shading "\n"                                                 \
-                     "specular blinn\n"                                                      \
-                     "light_model {\n  viewer local\n}\n"                                    \
-                     "light {\n  position 0.5 0.3 1.5 1\n}\n"                                \
-                     "material m {\n  ambient 0.1\n  diffuse 0.3\n  specular 0.6\n"          \
-                     "  shininess 40\n}\n"                                                   \
+#define HIGHLIGHT_SCENE(shading)                                                    \
+    PLANE_SCENE_HEAD "shading " shading "\n"                                        \
+                     "specular blinn\n"                                             \
+                     "light_model {\n  viewer local\n}\n"                           \
+                     "light {\n  position 0.5 0.3 1.5 1\n}\n"                       \
+                     "material m {\n  ambient 0.1\n  diffuse 0.3\n  specular 0.6\n" \
+                     "  shininess 40\n}\n"                                          \
                      "object plane {\n  size 4\n  material m\n}\n"
 
 /* Phong shading matches the equation evaluated per pixel in double within 1 step at every
@@ -201,15 +207,16 @@ static lum_vec4 normal_vs(const void *u, const lum_vertex_in *in, float *out)
     out[0] = n.x;
     out[1] = n.y;
     out[2] = n.z;
-    return lum_mat4_mul_vec4(&t->mvp, (lum_vec4){in->position.x, in->position.y, in->position.z, 1});
+    return lum_mat4_mul_vec4(&t->mvp,
+                             (lum_vec4){in->position.x, in->position.y, in->position.z, 1});
 }
 
 static void normal_fs(const void *u, const lum_fragment_batch *b, lum_vec4 *out)
 {
     (void)u;
     for (int i = 0; i < b->count; i++) {
-        lum_vec3 n = lum_vec3_normalize(
-            (lum_vec3){b->varying[0][i], b->varying[1][i], b->varying[2][i]});
+        lum_vec3 n =
+            lum_vec3_normalize((lum_vec3){b->varying[0][i], b->varying[1][i], b->varying[2][i]});
         out[i] = (lum_vec4){0.5f + 0.5f * n.x, 0.5f + 0.5f * n.y, 0.5f + 0.5f * n.z, 1};
     }
 }
@@ -229,12 +236,20 @@ static void test_custom_shader_normals_as_colors(void **state)
     t.mvp = lum_mat4_mul(&proj, &t.modelview);
     assert_true(lum_mat4_normal_matrix(&t.modelview, &t.normal_matrix));
     lum_draw_call call = {
-        .vertices = v, .vertex_count = sphere.vertex_count, .indices = sphere.indices,
+        .vertices = v,
+        .vertex_count = sphere.vertex_count,
+        .indices = sphere.indices,
         .triangle_count = sphere.triangle_count,
-        .program = {normal_vs, normal_fs, &t, 3,
+        .program = {normal_vs,
+                    normal_fs,
+                    &t,
+                    3,
                     {LUM_INTERP_SMOOTH, LUM_INTERP_SMOOTH, LUM_INTERP_SMOOTH}},
-        .raster = LUM_RASTER_FIXED, .subpixel_bits = 8, .cull = LUM_CULL_BACK,
-        .finite_far = true, .depth = {true, true},
+        .raster = LUM_RASTER_FIXED,
+        .subpixel_bits = 8,
+        .cull = LUM_CULL_BACK,
+        .finite_far = true,
+        .depth = {true, true},
     };
     lum_framebuffer fb;
     assert_true(lum_framebuffer_init(&fb, 64, 64, NULL));
@@ -352,7 +367,8 @@ static void test_obj_materials_render(void **state)
     f = fopen("/tmp/lumina-test-materials.obj", "w");
     assert_non_null(f);
     fputs("mtllib lumina-test-materials.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
-          "f 1 2 3\nusemtl half\nf 1 3 4\n", f);
+          "f 1 2 3\nusemtl half\nf 1 3 4\n",
+          f);
     fclose(f);
     const char *text = "size 64 64\nshading flat\n"
                        "camera {\n  eye 0.5 0.5 2\n  target 0.5 0.5 0\n"
@@ -418,7 +434,7 @@ static void test_same_image_for_every_thread_count(void **state)
         lum_framebuffer one = {0};
         lum_stats one_stats;
         render_with_threads(&scene, 1, &one, &one_stats);
-        assert_true(one_stats.triangles_clipped > 0);     /* the near plane cut the plane */
+        assert_true(one_stats.triangles_clipped > 0); /* the near plane cut the plane */
         if (variant == 0)
             print_message("threads: %ld triangles rasterized, %ld clipped\n",
                           one_stats.triangles_rasterized, one_stats.triangles_clipped);

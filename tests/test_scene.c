@@ -58,85 +58,84 @@ static void assert_scene_zeroed(const lum_scene *s)
 
 /* ---- values ---- */
 
-static const char FULL_SCENE[] =
-    "# every keyword once\n"
-    "size 320 200\n"
-    "background 0.1 0.2 0.3\n"
-    "shading gouraud\n"
-    "normals face\n"
-    "specular phong\n"
-    "cull back\n"
-    "raster float\n"
-    "subpixel_bits 4\n"
-    "camera {\n"
-    "    eye 1 2 10\n"
-    "    target 0 1 0\n"
-    "    up 0 0.5 0\n"
-    "    perspective 60 0.5 inf\n"
-    "}\n"
-    "light_model {\n"
-    "    ambient 0.05\n"
-    "    viewer local\n"
-    "    facing off\n"
-    "}\n"
-    "light {\n"
-    "    position 2 4 6 2\n"
-    "    ambient 0.1 0.2 0.3\n"
-    "    diffuse 0.9\n"
-    "    specular 0.5 0.5 0.5 0.25\n"
-    "    attenuation 1 0.1 0.01\n"
-    "    spot 0 0 -2 30 8\n"
-    "    space eye\n"
-    "}\n"
-    "light {\n"
-    "    direction 0 -1 0\n"
-    "    spot_direction 0 -3 0\n"
-    "    spot_cutoff 90\n"
-    "    spot_exponent 2\n"
-    "}\n"
-    "material \"red plastic\" {\n"
-    "    emission 0.01 0.02 0.03\n"
-    "    ambient 0.3\n"
-    "    diffuse 0.8 0.1 0.1 0.5\n"
-    "    specular 1 1 1\n"
-    "    shininess 32\n"
-    "}\n"
-    "material tinted {\n"
-    "    color 0.2 0.4 0.6 0.75\n"
-    "}\n"
-    "object sphere {\n"
-    "    radius 2\n"
-    "    parallels 8\n"
-    "    meridians 12\n"
-    "    noise 0.05 y\n"
-    "    seed 4294967295\n"
-    "    material \"red plastic\"\n"
-    "    color_material ambient_and_diffuse\n"
-    "}\n"
-    "object cylinder {\n"
-    "    radius 0.5\n"
-    "    height 3\n"
-    "    segments 7\n"
-    "    caps off\n"
-    "    material tinted\n"
-    "}\n"
-    "object cone {\n"
-    "    segments 5\n"
-    "    caps on\n"
-    "}\n"
-    "object cube {\n"
-    "    size 2.5\n"
-    "    translate 1 2 3\n"
-    "}\n"
-    "object plane {\n"
-    "    size 10\n"
-    "    segments 4\n"
-    "    rotate -90 1 0 0\n"
-    "}\n"
-    "object obj {\n"
-    "    file \"models/tea pot.obj\"\n"
-    "    scale 1 2 3\n"
-    "}\n";
+static const char FULL_SCENE[] = "# every keyword once\n"
+                                 "size 320 200\n"
+                                 "background 0.1 0.2 0.3\n"
+                                 "shading gouraud\n"
+                                 "normals face\n"
+                                 "specular phong\n"
+                                 "cull back\n"
+                                 "raster float\n"
+                                 "subpixel_bits 4\n"
+                                 "camera {\n"
+                                 "    eye 1 2 10\n"
+                                 "    target 0 1 0\n"
+                                 "    up 0 0.5 0\n"
+                                 "    perspective 60 0.5 inf\n"
+                                 "}\n"
+                                 "light_model {\n"
+                                 "    ambient 0.05\n"
+                                 "    viewer local\n"
+                                 "    facing off\n"
+                                 "}\n"
+                                 "light {\n"
+                                 "    position 2 4 6 2\n"
+                                 "    ambient 0.1 0.2 0.3\n"
+                                 "    diffuse 0.9\n"
+                                 "    specular 0.5 0.5 0.5 0.25\n"
+                                 "    attenuation 1 0.1 0.01\n"
+                                 "    spot 0 0 -2 30 8\n"
+                                 "    space eye\n"
+                                 "}\n"
+                                 "light {\n"
+                                 "    direction 0 -1 0\n"
+                                 "    spot_direction 0 -3 0\n"
+                                 "    spot_cutoff 90\n"
+                                 "    spot_exponent 2\n"
+                                 "}\n"
+                                 "material \"red plastic\" {\n"
+                                 "    emission 0.01 0.02 0.03\n"
+                                 "    ambient 0.3\n"
+                                 "    diffuse 0.8 0.1 0.1 0.5\n"
+                                 "    specular 1 1 1\n"
+                                 "    shininess 32\n"
+                                 "}\n"
+                                 "material tinted {\n"
+                                 "    color 0.2 0.4 0.6 0.75\n"
+                                 "}\n"
+                                 "object sphere {\n"
+                                 "    radius 2\n"
+                                 "    parallels 8\n"
+                                 "    meridians 12\n"
+                                 "    noise 0.05 y\n"
+                                 "    seed 4294967295\n"
+                                 "    material \"red plastic\"\n"
+                                 "    color_material ambient_and_diffuse\n"
+                                 "}\n"
+                                 "object cylinder {\n"
+                                 "    radius 0.5\n"
+                                 "    height 3\n"
+                                 "    segments 7\n"
+                                 "    caps off\n"
+                                 "    material tinted\n"
+                                 "}\n"
+                                 "object cone {\n"
+                                 "    segments 5\n"
+                                 "    caps on\n"
+                                 "}\n"
+                                 "object cube {\n"
+                                 "    size 2.5\n"
+                                 "    translate 1 2 3\n"
+                                 "}\n"
+                                 "object plane {\n"
+                                 "    size 10\n"
+                                 "    segments 4\n"
+                                 "    rotate -90 1 0 0\n"
+                                 "}\n"
+                                 "object obj {\n"
+                                 "    file \"models/tea pot.obj\"\n"
+                                 "    scale 1 2 3\n"
+                                 "}\n";
 
 static void test_full_scene_parses_to_the_expected_values(void **state)
 {
@@ -232,7 +231,8 @@ static void test_full_scene_parses_to_the_expected_values(void **state)
     assert_true(o[4].size == 10.0f);
     assert_int_equal(o[4].segments, 4);
     /* rotate -90 about x: the plane's normal +z turns to +y (glRotate, counter-clockwise) */
-    assert_vec3_near(lum_mat4_mul_direction(&o[4].model, lum_vec3_make(0, 0, 1)), 0, 1, 0, TRIG_EPS);
+    assert_vec3_near(lum_mat4_mul_direction(&o[4].model, lum_vec3_make(0, 0, 1)), 0, 1, 0,
+                     TRIG_EPS);
 
     assert_int_equal(o[5].kind, LUM_OBJECT_OBJ);
     assert_string_equal(o[5].path, "models/tea pot.obj"); /* "test.scene" has no folder */
@@ -258,8 +258,8 @@ static void test_sphere_colors_default_none_and_last_wins(void **state)
     lum_scene_free(&s);
 
     lum_error err = {0};
-    assert_false(lum_scene_parse("object sphere {\n  colors lab09_3 lab09_3\n}\n", "t.scene",
-                                 &s, &err));
+    assert_false(
+        lum_scene_parse("object sphere {\n  colors lab09_3 lab09_3\n}\n", "t.scene", &s, &err));
     assert_int_equal(err.status, LUM_EXIT_BAD_INPUT);
     assert_int_equal(err.line, 2);
     assert_non_null(strstr(err.message, "'colors' takes 1 value"));
@@ -442,7 +442,7 @@ static void test_comments_quotes_tabs_and_line_ends(void **state)
              "\r\n"
              "size\t100 50 # trailing comment\r\n"
              "   \t\n"
-             "camera{\r\n"                /* a brace needs no space before it */
+             "camera{\r\n" /* a brace needs no space before it */
              "  eye 0 0 7#glued comment\n"
              "}\n"
              "material \"#1 {red}\" {\n" /* '#' and braces inside quotes are text */
@@ -450,7 +450,7 @@ static void test_comments_quotes_tabs_and_line_ends(void **state)
              "object obj {\n"
              "  file \"a b#c.obj\"\n"
              "  material \"#1 {red}\"\n"
-             "}",                         /* no newline at the end of the file */
+             "}", /* no newline at the end of the file */
              &s);
     assert_int_equal(s.width, 100);
     assert_int_equal(s.height, 50);
@@ -813,15 +813,81 @@ static void test_random_input_never_crashes(void **state)
 {
     (void)state;
     static const char *const pieces[] = {
-        "camera", "light_model", "light", "material", "object", "cube", "sphere", "cylinder",
-        "cone", "plane", "obj", "{", "}", "\"", "#", " ", "\t", "\n", "\n", "\r\n", "eye",
-        "target", "up", "perspective", "orthographic", "inf", "nan", "1e999", "0", "1", "-1",
-        "0.5", "180", "90", "4096", "1e30", "ambient", "diffuse", "specular", "position",
-        "direction", "spot", "spot_cutoff", "attenuation", "size", "radius", "scale", "rotate",
-        "translate", "file", "m", "\"m\"", "x.obj", "on", "off", "noise", "seed", "segments",
-        "parallels", "meridians", "color", "shininess", "background", "shading", "phong",
-        "\xc3\xa9", "\x01", "\xff", "{\n", "}\n", "light {\n", "object sphere {\n",
-        "material m {\n", "object cube {\n material m\n", "camera {\n eye 0 0 0\n",
+        "camera",
+        "light_model",
+        "light",
+        "material",
+        "object",
+        "cube",
+        "sphere",
+        "cylinder",
+        "cone",
+        "plane",
+        "obj",
+        "{",
+        "}",
+        "\"",
+        "#",
+        " ",
+        "\t",
+        "\n",
+        "\n",
+        "\r\n",
+        "eye",
+        "target",
+        "up",
+        "perspective",
+        "orthographic",
+        "inf",
+        "nan",
+        "1e999",
+        "0",
+        "1",
+        "-1",
+        "0.5",
+        "180",
+        "90",
+        "4096",
+        "1e30",
+        "ambient",
+        "diffuse",
+        "specular",
+        "position",
+        "direction",
+        "spot",
+        "spot_cutoff",
+        "attenuation",
+        "size",
+        "radius",
+        "scale",
+        "rotate",
+        "translate",
+        "file",
+        "m",
+        "\"m\"",
+        "x.obj",
+        "on",
+        "off",
+        "noise",
+        "seed",
+        "segments",
+        "parallels",
+        "meridians",
+        "color",
+        "shininess",
+        "background",
+        "shading",
+        "phong",
+        "\xc3\xa9",
+        "\x01",
+        "\xff",
+        "{\n",
+        "}\n",
+        "light {\n",
+        "object sphere {\n",
+        "material m {\n",
+        "object cube {\n material m\n",
+        "camera {\n eye 0 0 0\n",
     };
     uint32_t x = 0x9e3779b9u;
     char text[2048];
@@ -852,8 +918,8 @@ static void test_random_input_never_crashes(void **state)
             continue;
         }
         if (err.status != LUM_EXIT_BAD_INPUT || err.line < 1 || err.column < 1)
-            fail_msg("iteration %d: status %d at %d:%d: %s", iter, err.status, err.line,
-                     err.column, err.message);
+            fail_msg("iteration %d: status %d at %d:%d: %s", iter, err.status, err.line, err.column,
+                     err.message);
         assert_scene_zeroed(&s);
     }
 }

@@ -28,15 +28,15 @@ extern const int LUM_COMPARE_OVER_STEPS[LUM_COMPARE_OVER_COUNT]; /* 0, 1, 2, 4 *
 typedef struct {
     int width, height;
     long pixels;
-    int max_abs[3];          /* per channel R, G, B, in 8-bit steps */
-    int max_abs_any;         /* max over channels */
-    double mean_abs;         /* over all pixels and the 3 channels */
-    double rmse;             /* over all pixels and the 3 channels, in 8-bit steps */
-    double psnr_db;          /* 20 log10(255 / rmse); INFINITY when identical */
+    int max_abs[3];                    /* per channel R, G, B, in 8-bit steps */
+    int max_abs_any;                   /* max over channels */
+    double mean_abs;                   /* over all pixels and the 3 channels */
+    double rmse;                       /* over all pixels and the 3 channels, in 8-bit steps */
+    double psnr_db;                    /* 20 log10(255 / rmse); INFINITY when identical */
     long over[LUM_COMPARE_OVER_COUNT]; /* pixels whose largest channel difference is > 0, > 1,
                                           > 2 (the Phong criterion against Mesa), > 4 steps */
-    long covered_a, covered_b;     /* pixels that are not background in A, in B */
-    long coverage_mismatch;  /* covered in one image and background in the other */
+    long covered_a, covered_b;         /* pixels that are not background in A, in B */
+    long coverage_mismatch;            /* covered in one image and background in the other */
 } lum_compare_result;
 
 /* a and b: width*height RGBA8 pixels (alpha ignored). A pixel is background when its RGB

@@ -14,15 +14,15 @@
 enum { LUM_EXIT_OK = 0, LUM_EXIT_FAILURE = 1, LUM_EXIT_BAD_INPUT = 2 };
 
 typedef struct {
-    char file[1024];    /* the file as the user named it; empty if none */
-    int line, column;   /* 1-based; 0 when the error has no position */
-    int status;         /* LUM_EXIT_BAD_INPUT or LUM_EXIT_FAILURE */
-    char message[512];  /* what is wrong, without the "lumina: FILE:LINE:COL: " prefix */
+    char file[1024];   /* the file as the user named it; empty if none */
+    int line, column;  /* 1-based; 0 when the error has no position */
+    int status;        /* LUM_EXIT_BAD_INPUT or LUM_EXIT_FAILURE */
+    char message[512]; /* what is wrong, without the "lumina: FILE:LINE:COL: " prefix */
 } lum_error;
 
 /* Fill err (if not NULL) and return false, so callers can write `return lum_fail(...)`. */
-bool lum_fail(lum_error *err, int status, const char *file, int line, int column,
-              const char *fmt, ...) __attribute__((format(printf, 6, 7)));
+bool lum_fail(lum_error *err, int status, const char *file, int line, int column, const char *fmt,
+              ...) __attribute__((format(printf, 6, 7)));
 
 /* "out of memory" with status 1, for every allocation that fails. */
 bool lum_fail_oom(lum_error *err, const char *file);

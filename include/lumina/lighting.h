@@ -58,9 +58,9 @@ typedef struct {
 } lum_light;
 
 typedef struct {
-    lum_vec3 ambient;       /* the global (light-model) ambient */
-    bool local_viewer;      /* V = normalize(-p) if true, (0, 0, 1) if false */
-    bool specular_facing;   /* OpenGL's rule: no specular where N.L <= 0. The labs omit it. */
+    lum_vec3 ambient;     /* the global (light-model) ambient */
+    bool local_viewer;    /* V = normalize(-p) if true, (0, 0, 1) if false */
+    bool specular_facing; /* OpenGL's rule: no specular where N.L <= 0. The labs omit it. */
     lum_specular_model specular_model;
 } lum_light_model;
 
@@ -155,8 +155,16 @@ static LUM_ALWAYS_INLINE float lum_pow_unit(float x, float s)
     y = lum_select(y < -126.0f, -126.0f, y);
     int k = (int)y;
     float f = (y - (float)k) * 0.693147181f; /* ln 2 */
-    float p = 1.0f + f * (1.0f + f * (0.5f + f * (1.0f / 6 + f * (1.0f / 24 + f * (1.0f / 120 +
-              f * (1.0f / 720 + f * (1.0f / 5040 + f * (1.0f / 40320))))))));
+    /* Horner's rule, from the last term in */
+    float p = 1.0f / 40320;
+    p = 1.0f / 5040 + f * p;
+    p = 1.0f / 720 + f * p;
+    p = 1.0f / 120 + f * p;
+    p = 1.0f / 24 + f * p;
+    p = 1.0f / 6 + f * p;
+    p = 0.5f + f * p;
+    p = 1.0f + f * p;
+    p = 1.0f + f * p;
     uint32_t scale_bits = (uint32_t)(k + 127) << 23;
     float scale;
     memcpy(&scale, &scale_bits, sizeof scale);
@@ -188,7 +196,7 @@ typedef struct {
     bool constant_attenuation; /* point light with kl = kq = 0: attenuation 1 / kc */
     float attenuation;         /* that constant */
     bool spot;                 /* cutoff != 180 */
-    lum_vec3 ambient, diffuse, specular;       /* light colour * material colour */
+    lum_vec3 ambient, diffuse, specular;         /* light colour * material colour */
     bool has_ambient, has_diffuse, has_specular; /* which of those are not zero */
 } lum_light_batch_light;
 
@@ -209,7 +217,7 @@ void lum_light_batch_plan_init(lum_light_batch_plan *plan, const lum_light_model
  * any length, structure of arrays), writing the unclamped colours to r, g, b; the same
  * result bit for bit, computed one light at a time over the whole batch. */
 void lum_light_evaluate_batch(const lum_light_batch_plan *plan, int n, const float *px,
-                              const float *py, const float *pz, const float *nx,
-                              const float *ny, const float *nz, float *r, float *g, float *b);
+                              const float *py, const float *pz, const float *nx, const float *ny,
+                              const float *nz, float *r, float *g, float *b);
 
 #endif

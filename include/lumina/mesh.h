@@ -27,10 +27,10 @@
 typedef struct {
     int vertex_count;
     lum_vec3 *positions;
-    lum_vec3 *normals;  /* one per vertex: unit length, or zero where only degenerate faces meet */
-    lum_vec4 *colors;   /* NULL when the mesh has no vertex colours */
+    lum_vec3 *normals; /* one per vertex: unit length, or zero where only degenerate faces meet */
+    lum_vec4 *colors;  /* NULL when the mesh has no vertex colours */
     int triangle_count;
-    uint32_t *indices;  /* 3 per triangle, counter-clockwise from outside */
+    uint32_t *indices;      /* 3 per triangle, counter-clockwise from outside */
     int *triangle_material; /* NULL, or per triangle an index into the OBJ's materials,
                                -1 for faces before any usemtl */
 } lum_mesh;
@@ -67,8 +67,7 @@ bool lum_mesh_sphere(lum_mesh *out, float radius, int parallels, int meridians, 
  * meridian's v, as the lab's formula gives there. Allocates (or replaces) sphere->colors.
  * Fails with status 2 when the vertex count does not match the grid, 1 out of memory; the
  * mesh is left as it was then. */
-bool lum_mesh_sphere_lab09_colors(lum_mesh *sphere, int parallels, int meridians,
-                                  lum_error *err);
+bool lum_mesh_sphere_lab09_colors(lum_mesh *sphere, int parallels, int meridians, lum_error *err);
 
 /* Cylinder about the z axis from z = -height/2 to height/2, `segments` around, smooth side
  * normals and flat caps (cap vertices are separate, so the rim stays a hard edge). */

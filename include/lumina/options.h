@@ -4,7 +4,7 @@
 #define LUMINA_OPTIONS_H
 
 typedef enum {
-    LUM_SHADING_FLAT,    /* lit once per vertex, the provoking (last) vertex's colour fills the triangle */
+    LUM_SHADING_FLAT, /* lit once per vertex, the provoking (last) vertex's colour fills the triangle */
     LUM_SHADING_GOURAUD, /* lit per vertex, colour interpolated */
     LUM_SHADING_PHONG    /* position and normal interpolated, lit per fragment */
 } lum_shading;
@@ -18,8 +18,12 @@ typedef enum { LUM_CULL_NONE, LUM_CULL_BACK, LUM_CULL_FRONT } lum_cull;
 
 /* OpenGL's glColorMaterial: which material colours the vertex colour replaces. */
 typedef enum {
-    LUM_COLOR_MATERIAL_NONE, LUM_COLOR_MATERIAL_EMISSION, LUM_COLOR_MATERIAL_AMBIENT,
-    LUM_COLOR_MATERIAL_DIFFUSE, LUM_COLOR_MATERIAL_SPECULAR, LUM_COLOR_MATERIAL_AMBIENT_AND_DIFFUSE
+    LUM_COLOR_MATERIAL_NONE,
+    LUM_COLOR_MATERIAL_EMISSION,
+    LUM_COLOR_MATERIAL_AMBIENT,
+    LUM_COLOR_MATERIAL_DIFFUSE,
+    LUM_COLOR_MATERIAL_SPECULAR,
+    LUM_COLOR_MATERIAL_AMBIENT_AND_DIFFUSE
 } lum_color_material;
 
 /* Sub-pixel precision of the fixed-point rasterizer: D3D11 and most GPUs snap to 8 bits
@@ -32,12 +36,12 @@ typedef enum {
 #define LUM_MAX_THREADS 64
 
 typedef struct {
-    lum_shading shading;       /* default phong */
-    lum_normals normals;       /* default vertex */
-    lum_raster_mode raster;    /* default fixed */
-    int subpixel_bits;         /* default LUM_SUBPIXEL_BITS_DEFAULT */
-    lum_cull cull;             /* default none */
-    int threads;               /* 1..LUM_MAX_THREADS, or 0 (default): the number of cores */
+    lum_shading shading;    /* default phong */
+    lum_normals normals;    /* default vertex */
+    lum_raster_mode raster; /* default fixed */
+    int subpixel_bits;      /* default LUM_SUBPIXEL_BITS_DEFAULT */
+    lum_cull cull;          /* default none */
+    int threads;            /* 1..LUM_MAX_THREADS, or 0 (default): the number of cores */
 } lum_render_options;
 
 lum_render_options lum_render_options_default(void);

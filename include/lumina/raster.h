@@ -41,8 +41,8 @@
 
 typedef struct {
     int width, height;
-    uint8_t *rgba;  /* width * height * 4, row 0 at the top */
-    float *depth;   /* width * height, z/w in [0, 1] */
+    uint8_t *rgba; /* width * height * 4, row 0 at the top */
+    float *depth;  /* width * height, z/w in [0, 1] */
 } lum_framebuffer;
 
 /* framebuffer.c */
@@ -77,7 +77,6 @@ typedef struct {
     double seconds_vertex, seconds_clip, seconds_setup, seconds_raster;
 } lum_stats;
 
-
 /* ---- vertex stage output, clip stage in/out ---- */
 typedef struct {
     lum_vec4 position; /* clip space */
@@ -92,7 +91,7 @@ void lum_shade_vertices(const lum_program *p, const lum_vertex_in *in, int count
 #define LUM_CLIP_MAX_VERTICES 12
 
 typedef struct {
-    bool far_plane;   /* clip 0 <= z <= w (finite far), or only 0 <= z */
+    bool far_plane;         /* clip 0 <= z <= w (finite far), or only 0 <= z */
     float guard_x, guard_y; /* |x| <= guard_x * w, |y| <= guard_y * w keeps the guard band */
 } lum_clip_planes;
 
@@ -107,8 +106,7 @@ lum_clip_planes lum_clip_planes_for_viewport(int width, int height, bool finite_
  * lies near w = 0), so clipping AB and BA gives identical bits (no cracks between
  * neighbours). Varyings are interpolated in clip space, which is perspective-correct. */
 int lum_clip_triangle(const lum_clip_vertex *const in[3], const lum_clip_planes *planes,
-                      int varying_count, lum_clip_vertex out[LUM_CLIP_MAX_VERTICES],
-                      bool *clipped);
+                      int varying_count, lum_clip_vertex out[LUM_CLIP_MAX_VERTICES], bool *clipped);
 
 /* ---- setup stage ---- */
 
@@ -118,7 +116,7 @@ int lum_clip_triangle(const lum_clip_vertex *const in[3], const lum_clip_planes 
  * a vertex of the edge, in single precision and unsnapped (for study: it is not exact). */
 typedef struct {
     int64_t a, b, c;
-    int64_t bias;     /* 0 for top-left edges, 1 otherwise: covered iff E - bias >= 0 */
+    int64_t bias; /* 0 for top-left edges, 1 otherwise: covered iff E - bias >= 0 */
     float fa, fb, fx, fy;
     bool top_left;
 } lum_edge;
@@ -131,13 +129,13 @@ typedef struct {
     double wx[3], wy[3];
     int64_t sx[3], sy[3];
     lum_edge edge[3];
-    double inv_area2;       /* 1 / (twice the signed area), in the units of the edges */
-    float z[3];             /* window depth z/w per vertex */
-    float inv_w[3];         /* 1/w per vertex, for perspective-correct varyings */
+    double inv_area2; /* 1 / (twice the signed area), in the units of the edges */
+    float z[3];       /* window depth z/w per vertex */
+    float inv_w[3];   /* 1/w per vertex, for perspective-correct varyings */
     const float *varyings[3];
     const float *provoking; /* FLAT varyings come from here (the original triangle's last vertex) */
     bool front_facing;
-    bool clipped;           /* a piece of a triangle that clipping cut (set by draw.c) */
+    bool clipped; /* a piece of a triangle that clipping cut (set by draw.c) */
     /* Bit j set: the edge from vertex j to vertex j+1 is on the outline of the clipped
      * polygon, not a diagonal of the fan draw.c splits it into (set by draw.c; all three
      * for an unclipped triangle). The wireframe AOV draws only these. */
@@ -146,7 +144,10 @@ typedef struct {
 } lum_setup_triangle;
 
 typedef enum {
-    LUM_SETUP_OK, LUM_SETUP_ZERO_AREA, LUM_SETUP_CULLED, LUM_SETUP_OUTSIDE_VIEWPORT
+    LUM_SETUP_OK,
+    LUM_SETUP_ZERO_AREA,
+    LUM_SETUP_CULLED,
+    LUM_SETUP_OUTSIDE_VIEWPORT
 } lum_setup_result;
 
 /* Snap a window coordinate to 2^-bits of a pixel, round to nearest even. */
@@ -155,8 +156,8 @@ int64_t lum_snap(double window_coord, int subpixel_bits);
 /* Set up the triangle (a, b, c) for a viewport of width x height. */
 lum_setup_result lum_setup(lum_setup_triangle *t, const lum_clip_vertex *a,
                            const lum_clip_vertex *b, const lum_clip_vertex *c,
-                           const float *provoking, int width, int height,
-                           lum_raster_mode mode, int subpixel_bits, lum_cull cull);
+                           const float *provoking, int width, int height, lum_raster_mode mode,
+                           int subpixel_bits, lum_cull cull);
 
 /* Whether the pixel centre (px, py) is covered, by the exact rule of the triangle's mode. */
 bool lum_setup_covers(const lum_setup_triangle *t, int px, int py);
@@ -208,8 +209,8 @@ typedef struct {
     void (*triangle)(void *ctx, const lum_setup_triangle *t, int triangle_id);
     /* each 8x8 block with covered pixels: bit j*8+i is pixel (bx+i, by+j); `passed` are
      * those that passed the depth test and were shaded */
-    void (*block)(void *ctx, const lum_setup_triangle *t, const lum_program *p,
-                  int triangle_id, int bx, int by, uint64_t covered, uint64_t passed);
+    void (*block)(void *ctx, const lum_setup_triangle *t, const lum_program *p, int triangle_id,
+                  int bx, int by, uint64_t covered, uint64_t passed);
 } lum_raster_hooks;
 
 void lum_raster_triangle(lum_framebuffer *fb, const lum_setup_triangle *t, const lum_program *p,
@@ -238,7 +239,8 @@ typedef struct {
     bool finite_far; /* whether to clip against the far plane */
     lum_depth_state depth;
     const lum_raster_hooks *hooks; /* NULL, or observers (above) */
-    bool measure_time;             /* fill the stats' per-stage seconds (costs a clock read per stage and triangle) */
+    bool
+        measure_time; /* fill the stats' per-stage seconds (costs a clock read per stage and triangle) */
     /* Threads for the vertex stage and the screen tiles, or NULL for one. With hooks the
      * draw runs on one thread (the observers see triangles in order). The image is the
      * same for any number of threads. */

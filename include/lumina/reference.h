@@ -44,8 +44,9 @@
 #define LUM_REFERENCE_MAX_SAMPLES 16
 
 typedef struct {
-    int samples;   /* N >= 1: N x N samples per pixel on a regular grid, box filter; 1 = the pixel centre only */
-    bool analytic; /* true: spheres, cylinders and planes by exact ray intersection with their exact normal; false: every object as its triangle mesh */
+    int samples; /* N >= 1: N x N samples per pixel on a regular grid, box filter; 1 = the pixel centre only */
+    bool
+        analytic; /* true: spheres, cylinders and planes by exact ray intersection with their exact normal; false: every object as its triangle mesh */
 } lum_reference_options;
 
 /* Render `scene` slowly and exactly enough to serve as truth, into fb (initialized here to
@@ -57,13 +58,30 @@ bool lum_render_reference(const lum_scene *scene, const lum_reference_options *o
 
 /* ---- the analytic shapes (reference_shapes.c), exported for their tests ---- */
 
-typedef struct { double x, y, z; } lum_dvec3;
+typedef struct {
+    double x, y, z;
+} lum_dvec3;
 
-static inline lum_dvec3 lum_dvec3_make(double x, double y, double z) { return (lum_dvec3){x, y, z}; }
-static inline lum_dvec3 lum_dvec3_add(lum_dvec3 a, lum_dvec3 b) { return (lum_dvec3){a.x + b.x, a.y + b.y, a.z + b.z}; }
-static inline lum_dvec3 lum_dvec3_sub(lum_dvec3 a, lum_dvec3 b) { return (lum_dvec3){a.x - b.x, a.y - b.y, a.z - b.z}; }
-static inline lum_dvec3 lum_dvec3_scale(lum_dvec3 a, double s) { return (lum_dvec3){a.x * s, a.y * s, a.z * s}; }
-static inline double lum_dvec3_dot(lum_dvec3 a, lum_dvec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+static inline lum_dvec3 lum_dvec3_make(double x, double y, double z)
+{
+    return (lum_dvec3){x, y, z};
+}
+static inline lum_dvec3 lum_dvec3_add(lum_dvec3 a, lum_dvec3 b)
+{
+    return (lum_dvec3){a.x + b.x, a.y + b.y, a.z + b.z};
+}
+static inline lum_dvec3 lum_dvec3_sub(lum_dvec3 a, lum_dvec3 b)
+{
+    return (lum_dvec3){a.x - b.x, a.y - b.y, a.z - b.z};
+}
+static inline lum_dvec3 lum_dvec3_scale(lum_dvec3 a, double s)
+{
+    return (lum_dvec3){a.x * s, a.y * s, a.z * s};
+}
+static inline double lum_dvec3_dot(lum_dvec3 a, lum_dvec3 b)
+{
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
 static inline lum_dvec3 lum_dvec3_cross(lum_dvec3 a, lum_dvec3 b)
 {
     return (lum_dvec3){a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
@@ -84,8 +102,8 @@ int lum_reference_sphere_hits(double radius, lum_dvec3 o, lum_dvec3 d,
 /* The cylinder x^2 + y^2 = radius^2, |z| <= height / 2 (lum_mesh_cylinder's), and with caps
  * the discs z = +-height / 2: up to 4 hits (a ray meets a closed cylinder at most twice, but
  * one exactly through a rim may count a side and a cap). */
-int lum_reference_cylinder_hits(double radius, double height, bool caps, lum_dvec3 o,
-                                lum_dvec3 d, lum_reference_hit hits[LUM_REFERENCE_MAX_HITS]);
+int lum_reference_cylinder_hits(double radius, double height, bool caps, lum_dvec3 o, lum_dvec3 d,
+                                lum_reference_hit hits[LUM_REFERENCE_MAX_HITS]);
 /* The square |x|, |y| <= size / 2 in z = 0, facing +z (lum_mesh_plane's): up to 1 hit. */
 int lum_reference_square_hits(double size, lum_dvec3 o, lum_dvec3 d,
                               lum_reference_hit hits[LUM_REFERENCE_MAX_HITS]);

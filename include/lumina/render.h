@@ -28,10 +28,10 @@ bool lum_render_scene(const lum_scene *scene, lum_framebuffer *fb, lum_stats *st
 
 /* What the tools that look inside a render (inspect.h, probe.h) ask of it. */
 typedef struct {
-    lum_shading_output output; /* LUM_OUTPUT_COLOR for the image itself, else one AOV */
-    int output_light;          /* the light of the attenuation and spot outputs */
+    lum_shading_output output;     /* LUM_OUTPUT_COLOR for the image itself, else one AOV */
+    int output_light;              /* the light of the attenuation and spot outputs */
     const lum_raster_hooks *hooks; /* raster observers, or NULL */
-    bool measure_time;         /* per-stage seconds in the stats */
+    bool measure_time;             /* per-stage seconds in the stats */
     /* Called before each draw call, with the index of the object it draws (the call's
      * program.uniforms is a lum_lighting_uniforms); may be NULL. */
     void (*before_draw)(void *ctx, int object_index, const lum_draw_call *call);
@@ -49,7 +49,7 @@ typedef struct lum_render_batch lum_render_batch;
 typedef struct {
     const lum_scene *scene; /* borrowed: must outlive the plan */
     lum_mat4 view, projection;
-    lum_light *lights;      /* scene->light_count, in eye space */
+    lum_light *lights; /* scene->light_count, in eye space */
     lum_render_batch *batches;
     int batch_count;
 } lum_render_plan;

@@ -19,22 +19,26 @@
 typedef enum { LUM_PROJECTION_PERSPECTIVE, LUM_PROJECTION_ORTHOGRAPHIC } lum_projection;
 
 typedef struct {
-    lum_vec3 eye, target, up;  /* gluLookAt */
+    lum_vec3 eye, target, up; /* gluLookAt */
     lum_projection projection;
-    float fovy_deg;            /* perspective: vertical field of view, (0, 180) */
+    float fovy_deg;                 /* perspective: vertical field of view, (0, 180) */
     float left, right, bottom, top; /* orthographic: glOrtho's view volume */
-    float near, far;           /* 0 < near < far; far = INFINITY allowed for perspective */
+    float near, far;                /* 0 < near < far; far = INFINITY allowed for perspective */
 } lum_camera;
 
 typedef enum { LUM_SPACE_WORLD, LUM_SPACE_EYE } lum_space;
 
 typedef struct {
-    lum_light light;  /* position and spot_direction in `space` (world by default) */
+    lum_light light; /* position and spot_direction in `space` (world by default) */
     lum_space space;
 } lum_scene_light;
 
 typedef enum {
-    LUM_OBJECT_CUBE, LUM_OBJECT_SPHERE, LUM_OBJECT_CYLINDER, LUM_OBJECT_CONE, LUM_OBJECT_PLANE,
+    LUM_OBJECT_CUBE,
+    LUM_OBJECT_SPHERE,
+    LUM_OBJECT_CYLINDER,
+    LUM_OBJECT_CONE,
+    LUM_OBJECT_PLANE,
     LUM_OBJECT_OBJ
 } lum_object_kind;
 
@@ -44,32 +48,35 @@ typedef enum { LUM_SPHERE_COLORS_NONE, LUM_SPHERE_COLORS_LAB09_3 } lum_sphere_co
 
 typedef struct {
     lum_object_kind kind;
-    float size;                 /* cube edge, plane side (default 1) */
-    float radius, height;       /* sphere/cylinder/cone (default 1, 1) */
-    int parallels, meridians;   /* sphere (default 16, 32) */
-    int segments;               /* cylinder/cone around (default 32), plane subdivisions (1) */
-    bool caps;                  /* cylinder caps, cone base (default true) */
-    float noise;                /* sphere noise amplitude (default 0) */
-    lum_noise_axis noise_axis;  /* default radial */
-    uint32_t seed;              /* default 1 */
-    lum_sphere_colors colors;   /* sphere vertex colours (default none) */
-    char path[LUM_PATH_MAX];    /* OBJ file, resolved relative to the scene file's folder */
-    int material;               /* index into lum_scene.materials, or -1: OpenGL's default */
+    float size;                /* cube edge, plane side (default 1) */
+    float radius, height;      /* sphere/cylinder/cone (default 1, 1) */
+    int parallels, meridians;  /* sphere (default 16, 32) */
+    int segments;              /* cylinder/cone around (default 32), plane subdivisions (1) */
+    bool caps;                 /* cylinder caps, cone base (default true) */
+    float noise;               /* sphere noise amplitude (default 0) */
+    lum_noise_axis noise_axis; /* default radial */
+    uint32_t seed;             /* default 1 */
+    lum_sphere_colors colors;  /* sphere vertex colours (default none) */
+    char path[LUM_PATH_MAX];   /* OBJ file, resolved relative to the scene file's folder */
+    int material;              /* index into lum_scene.materials, or -1: OpenGL's default */
     lum_color_material color_material; /* default none */
-    lum_mat4 model;             /* the object's transforms composed (first listed applies first) */
-    int line;                   /* line of the `object` statement, for messages */
+    lum_mat4 model; /* the object's transforms composed (first listed applies first) */
+    int line;       /* line of the `object` statement, for messages */
 } lum_scene_object;
 
 typedef struct {
-    char source[LUM_PATH_MAX];  /* the scene file's path as given */
-    int width, height;          /* default 640 x 480 */
-    lum_vec4 background;        /* default black, alpha 1 */
-    lum_camera camera;          /* default eye (0,0,5) target 0 up (0,1,0), 45 deg, 0.1..100 */
+    char source[LUM_PATH_MAX];   /* the scene file's path as given */
+    int width, height;           /* default 640 x 480 */
+    lum_vec4 background;         /* default black, alpha 1 */
+    lum_camera camera;           /* default eye (0,0,5) target 0 up (0,1,0), 45 deg, 0.1..100 */
     lum_light_model light_model; /* OpenGL's defaults (lighting.h) */
-    lum_render_options options; /* shading, normals, raster, cull (defaults in options.h) */
-    lum_scene_light *lights; int light_count;
-    lum_named_material *materials; int material_count;
-    lum_scene_object *objects; int object_count;
+    lum_render_options options;  /* shading, normals, raster, cull (defaults in options.h) */
+    lum_scene_light *lights;
+    int light_count;
+    lum_named_material *materials;
+    int material_count;
+    lum_scene_object *objects;
+    int object_count;
 } lum_scene;
 
 /* Parse a scene file. On failure err names file, line and column; *scene is left freed. */

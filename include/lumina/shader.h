@@ -40,9 +40,9 @@
 #define LUM_FRAGMENT_BATCH 64 /* one 8x8 raster block */
 
 typedef enum {
-    LUM_INTERP_SMOOTH,        /* perspective-correct: interpolate v/w and 1/w, divide */
-    LUM_INTERP_FLAT,          /* the provoking (last) vertex's value, as GL_LAST_VERTEX_CONVENTION */
-    LUM_INTERP_NOPERSPECTIVE  /* linear in screen space */
+    LUM_INTERP_SMOOTH,       /* perspective-correct: interpolate v/w and 1/w, divide */
+    LUM_INTERP_FLAT,         /* the provoking (last) vertex's value, as GL_LAST_VERTEX_CONVENTION */
+    LUM_INTERP_NOPERSPECTIVE /* linear in screen space */
 } lum_interp;
 
 /* The attributes of one vertex, in model space. color is (1,1,1,1) when the mesh has none. */
@@ -56,11 +56,11 @@ typedef struct {
 typedef lum_vec4 (*lum_vertex_shader_fn)(const void *uniforms, const lum_vertex_in *in, float *out);
 
 typedef struct {
-    int count;                     /* 1..LUM_FRAGMENT_BATCH */
-    int x[LUM_FRAGMENT_BATCH];     /* pixel column, 0 at the left */
-    int y[LUM_FRAGMENT_BATCH];     /* pixel row, 0 at the top */
+    int count;                       /* 1..LUM_FRAGMENT_BATCH */
+    int x[LUM_FRAGMENT_BATCH];       /* pixel column, 0 at the left */
+    int y[LUM_FRAGMENT_BATCH];       /* pixel row, 0 at the top */
     float depth[LUM_FRAGMENT_BATCH]; /* window z in [0, 1] */
-    bool front_facing;             /* the whole batch comes from one triangle */
+    bool front_facing;               /* the whole batch comes from one triangle */
     float varying[LUM_MAX_VARYINGS][LUM_FRAGMENT_BATCH];
 } lum_fragment_batch;
 
@@ -88,9 +88,9 @@ typedef struct {
 /* What a built-in lighting program writes: the lit colour, or one part of the computation
  * (an "arbitrary output value", as renderers call the images of single terms). */
 typedef enum {
-    LUM_OUTPUT_COLOR,       /* the equation's sum */
-    LUM_OUTPUT_EMISSION,    /* one term of lum_light_terms, unclamped: the four add up to */
-    LUM_OUTPUT_AMBIENT,     /* the colour before clamping */
+    LUM_OUTPUT_COLOR,    /* the equation's sum */
+    LUM_OUTPUT_EMISSION, /* one term of lum_light_terms, unclamped: the four add up to */
+    LUM_OUTPUT_AMBIENT,  /* the colour before clamping */
     LUM_OUTPUT_DIFFUSE,
     LUM_OUTPUT_SPECULAR,
     LUM_OUTPUT_ATTENUATION, /* light output_light's attenuation factor, as grey */

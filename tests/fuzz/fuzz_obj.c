@@ -45,12 +45,12 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
     return 0;
 }
 
-#define CHECK(cond)                                                                          \
-    do {                                                                                     \
-        if (!(cond)) {                                                                       \
-            fprintf(stderr, "fuzz_obj: check failed: %s (line %d)\n", #cond, __LINE__);     \
-            abort();                                                                         \
-        }                                                                                    \
+#define CHECK(cond)                                                                     \
+    do {                                                                                \
+        if (!(cond)) {                                                                  \
+            fprintf(stderr, "fuzz_obj: check failed: %s (line %d)\n", #cond, __LINE__); \
+            abort();                                                                    \
+        }                                                                               \
     } while (0)
 
 static bool finite3(lum_vec3 v)

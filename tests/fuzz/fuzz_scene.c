@@ -33,12 +33,12 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
     return 0;
 }
 
-#define CHECK(cond)                                                                          \
-    do {                                                                                     \
-        if (!(cond)) {                                                                       \
-            fprintf(stderr, "fuzz_scene: check failed: %s (line %d)\n", #cond, __LINE__);   \
-            abort();                                                                         \
-        }                                                                                    \
+#define CHECK(cond)                                                                       \
+    do {                                                                                  \
+        if (!(cond)) {                                                                    \
+            fprintf(stderr, "fuzz_scene: check failed: %s (line %d)\n", #cond, __LINE__); \
+            abort();                                                                      \
+        }                                                                                 \
     } while (0)
 
 /* One line, status 2 (1 only for memory), a position that exists in the input. */

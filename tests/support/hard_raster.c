@@ -107,8 +107,8 @@ lum_vec4 hard_window_to_clip(double wx, double wy, float z, float w, int width, 
     return (lum_vec4){(float)(ndc_x * w), (float)(ndc_y * w), z * w, w};
 }
 
-lum_stats hard_draw(hard_target *t, const hard_vertex *v, int triangle_count,
-                    lum_raster_mode mode, int subpixel_bits, bool depth, bool finite_far)
+lum_stats hard_draw(hard_target *t, const hard_vertex *v, int triangle_count, lum_raster_mode mode,
+                    int subpixel_bits, bool depth, bool finite_far)
 {
     int n = triangle_count * 3;
     lum_vertex_in *in = calloc((size_t)(n > 0 ? n : 1), sizeof *in);
@@ -123,10 +123,16 @@ lum_stats hard_draw(hard_target *t, const hard_vertex *v, int triangle_count,
     }
     counter_uniforms u = {t};
     lum_draw_call call = {
-        .vertices = in, .vertex_count = n, .indices = idx, .triangle_count = triangle_count,
+        .vertices = in,
+        .vertex_count = n,
+        .indices = idx,
+        .triangle_count = triangle_count,
         .program = {counting_vs, counting_fs, &u, 1, {LUM_INTERP_SMOOTH}},
-        .raster = mode, .subpixel_bits = subpixel_bits, .cull = LUM_CULL_NONE,
-        .finite_far = finite_far, .depth = {.depth_test = depth, .depth_write = depth},
+        .raster = mode,
+        .subpixel_bits = subpixel_bits,
+        .cull = LUM_CULL_NONE,
+        .finite_far = finite_far,
+        .depth = {.depth_test = depth, .depth_write = depth},
     };
     lum_stats stats = {0};
     assert_true(lum_draw(&t->fb, &call, &stats, NULL));
@@ -142,8 +148,8 @@ lum_stats hard_draw_window(hard_target *t, const double (*xy)[2], int triangle_c
     hard_vertex *v = malloc(sizeof *v * (size_t)(n > 0 ? n : 1));
     assert_non_null(v);
     for (int i = 0; i < n; i++)
-        v[i] = (hard_vertex){hard_window_to_clip(xy[i][0], xy[i][1], 0.5f, 1.0f, t->fb.width,
-                                                 t->fb.height), 0.0f};
+        v[i] = (hard_vertex){
+            hard_window_to_clip(xy[i][0], xy[i][1], 0.5f, 1.0f, t->fb.width, t->fb.height), 0.0f};
     lum_stats s = hard_draw(t, v, triangle_count, mode, subpixel_bits, false, true);
     free(v);
     return s;
@@ -176,8 +182,10 @@ bool hard_reference_covers(const int64_t sx[3], const int64_t sy[3], int bits, i
         return false;
     if (area < 0) { /* make it clockwise on screen */
         i128 tx = x[1], ty = y[1];
-        x[1] = x[2]; y[1] = y[2];
-        x[2] = tx; y[2] = ty;
+        x[1] = x[2];
+        y[1] = y[2];
+        x[2] = tx;
+        y[2] = ty;
     }
     i128 one = (i128)1 << bits;
     i128 cx = (i128)px * one + one / 2, cy = (i128)py * one + one / 2;
@@ -213,7 +221,9 @@ double hard_reference_min_edge_distance(const int64_t sx[3], const int64_t sy[3]
 
 /* ---- the analytic clip ---- */
 
-typedef struct { double x, y, z, w; } dvec4;
+typedef struct {
+    double x, y, z, w;
+} dvec4;
 
 /* One Sutherland-Hodgman pass against d(v) >= 0, in double. */
 static int clip_pass(const dvec4 *in, int n, dvec4 *out, int plane, double w_min)
@@ -232,8 +242,8 @@ static int clip_pass(const dvec4 *in, int n, dvec4 *out, int plane, double w_min
             dvec4 o = da < 0 ? a : b, in_v = da < 0 ? b : a;
             double d_o = da < 0 ? da : db, d_i = da < 0 ? db : da;
             double t = d_o / (d_o - d_i);
-            dvec4 v = {o.x + t * (in_v.x - o.x), o.y + t * (in_v.y - o.y),
-                       o.z + t * (in_v.z - o.z), o.w + t * (in_v.w - o.w)};
+            dvec4 v = {o.x + t * (in_v.x - o.x), o.y + t * (in_v.y - o.y), o.z + t * (in_v.z - o.z),
+                       o.w + t * (in_v.w - o.w)};
             if (plane == 2)
                 v.w = w_min; /* exactly on the plane */
             out[m++] = v;
@@ -264,8 +274,7 @@ int hard_analytic_clip_window(const lum_vec4 *clip, int count, bool finite_far, 
     return n < 3 ? 0 : n;
 }
 
-double hard_polygon_inside_distance(const double *wx, const double *wy, int n, double x,
-                                    double y)
+double hard_polygon_inside_distance(const double *wx, const double *wy, int n, double x, double y)
 {
     /* orientation of the polygon from its signed area (shoelace) */
     double area = 0;
@@ -291,12 +300,13 @@ int hard_compare_with_polygon(const hard_target *t, const double *wx, const doub
     for (int py = 0; py < t->fb.height; py++)
         for (int px = 0; px < t->fb.width; px++) {
             int c = t->count[(size_t)py * t->fb.width + px];
-            double d = n >= 3 ? hard_polygon_inside_distance(wx, wy, n, px + 0.5, py + 0.5)
-                              : -INFINITY;
+            double d =
+                n >= 3 ? hard_polygon_inside_distance(wx, wy, n, px + 0.5, py + 0.5) : -INFINITY;
             bool wrong = c > 1 || (d > tol && c != 1) || (d < -tol && c != 0);
             if (wrong && bad++ == 0)
                 print_error("%s: pixel (%d,%d) drawn %d times, %.6f px %s the analytic "
-                            "polygon\n", what, px, py, c, fabs(d), d >= 0 ? "inside" : "outside");
+                            "polygon\n",
+                            what, px, py, c, fabs(d), d >= 0 ? "inside" : "outside");
         }
     return bad;
 }

@@ -15,7 +15,9 @@
 #include "lumina/raster.h"
 
 /* ---- seeded random numbers (splitmix64: the same sequence on every libc) ---- */
-typedef struct { uint64_t state; } hard_rng;
+typedef struct {
+    uint64_t state;
+} hard_rng;
 uint64_t hard_rng_next(hard_rng *r);
 double hard_rng_uniform(hard_rng *r, double lo, double hi); /* [lo, hi) */
 int hard_rng_int(hard_rng *r, int lo, int hi);              /* [lo, hi] */
@@ -23,9 +25,9 @@ int hard_rng_int(hard_rng *r, int lo, int hi);              /* [lo, hi] */
 /* ---- a render target that counts fragments ---- */
 typedef struct {
     lum_framebuffer fb;
-    int *count;         /* fragments shaded per pixel */
-    float *varying;     /* varying 0 of the last fragment at each pixel */
-    float *depth;       /* window depth of the last fragment at each pixel (batch depth) */
+    int *count;     /* fragments shaded per pixel */
+    float *varying; /* varying 0 of the last fragment at each pixel */
+    float *depth;   /* window depth of the last fragment at each pixel (batch depth) */
 } hard_target;
 
 void hard_target_init(hard_target *t, int width, int height);
@@ -45,8 +47,8 @@ lum_vec4 hard_window_to_clip(double wx, double wy, float z, float w, int width, 
 
 /* Draw triangles (3 vertices each, listed in order) through lum_draw with the counting
  * program. depth: LESS test and write, else neither. Returns the draw's stats. */
-lum_stats hard_draw(hard_target *t, const hard_vertex *v, int triangle_count,
-                    lum_raster_mode mode, int subpixel_bits, bool depth, bool finite_far);
+lum_stats hard_draw(hard_target *t, const hard_vertex *v, int triangle_count, lum_raster_mode mode,
+                    int subpixel_bits, bool depth, bool finite_far);
 /* Triangles given as window-space vertex triples (pixels), w = 1, z = 0.5. */
 lum_stats hard_draw_window(hard_target *t, const double (*xy)[2], int triangle_count,
                            lum_raster_mode mode, int subpixel_bits);
@@ -70,14 +72,12 @@ double hard_reference_min_edge_distance(const int64_t sx[3], const int64_t sy[3]
 /* The convex clip-space polygon (n <= 4 vertices) after z >= 0, z <= w (if finite_far) and
  * w >= w_min, projected to window coordinates (pixels, y down): returns the vertex count
  * (0 if nothing is left). All in double, from the float inputs. */
-int hard_analytic_clip_window(const lum_vec4 *clip, int n, bool finite_far, double w_min,
-                              int width, int height, double wx[HARD_POLY_MAX],
-                              double wy[HARD_POLY_MAX]);
+int hard_analytic_clip_window(const lum_vec4 *clip, int n, bool finite_far, double w_min, int width,
+                              int height, double wx[HARD_POLY_MAX], double wy[HARD_POLY_MAX]);
 
 /* The signed distance (pixels) of point (x, y) inside the convex polygon: > 0 strictly
  * inside, < 0 outside (the distance to the nearest edge line that excludes it). */
-double hard_polygon_inside_distance(const double *wx, const double *wy, int n, double x,
-                                    double y);
+double hard_polygon_inside_distance(const double *wx, const double *wy, int n, double x, double y);
 
 /* Compare counts with the analytic clip polygon: every pixel whose centre is more than
  * tol pixels inside must be drawn exactly once, every pixel more than tol outside not at all,
