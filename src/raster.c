@@ -10,6 +10,7 @@
  */
 #include "lumina/raster.h"
 
+#include <stdlib.h>
 #include <string.h>
 
 #define BLOCK 8
@@ -36,6 +37,78 @@ static block_mask bbox_mask(const lum_setup_triangle *t, int bx, int by)
         m |= row << (j * BLOCK);
     return m;
 }
+
+/* The pixels of a block where E_k >= 0 for k = 0, 1, 2, E_k at pixel (i, j) of the block
+ * being e00_k + i step_x_k + j step_y_k: exact in int64, one pixel at a time. */
+static block_mask partial_block_int64(const int64_t e00[3], const int64_t step_x[3],
+                                      const int64_t step_y[3])
+{
+    block_mask m = 0;
+    for (int j = 0; j < BLOCK; j++) {
+        int64_t e[3];
+        for (int k = 0; k < 3; k++)
+            e[k] = e00[k] + j * step_y[k];
+        for (int i = 0; i < BLOCK; i++) {
+            if ((e[0] | e[1] | e[2]) >= 0) /* all three non-negative: the sign bits are clear */
+                m |= (block_mask)1 << (j * BLOCK + i);
+            for (int k = 0; k < 3; k++)
+                e[k] += step_x[k];
+        }
+    }
+    return m;
+}
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+
+/* |E| <= |e00| + 7 |step_x| + 7 |step_y| over the block: whether every value fits int32. */
+static bool block_fits_int32(const int64_t e00[3], const int64_t step_x[3], const int64_t step_y[3])
+{
+    for (int k = 0; k < 3; k++) {
+        int64_t bound = llabs(e00[k]) + (BLOCK - 1) * (llabs(step_x[k]) + llabs(step_y[k]));
+        if (bound > INT32_MAX)
+            return false;
+    }
+    return true;
+}
+
+/* partial_block_int64 with four pixels a SSE2 instruction, when every E fits int32 (all
+ * but edges longer than about 2300 pixels at 8 sub-pixel bits): the same exact integers,
+ * so the same mask. A row's sign bits are the 8 bits of the row, lowest pixel first. */
+static block_mask partial_block(const int64_t e00[3], const int64_t step_x[3],
+                                const int64_t step_y[3])
+{
+    if (!block_fits_int32(e00, step_x, step_y))
+        return partial_block_int64(e00, step_x, step_y);
+    __m128i left[3], right[3], down[3];
+    for (int k = 0; k < 3; k++) {
+        int32_t e = (int32_t)e00[k], sx = (int32_t)step_x[k];
+        left[k] = _mm_setr_epi32(e, e + sx, e + 2 * sx, e + 3 * sx);
+        right[k] = _mm_setr_epi32(e + 4 * sx, e + 5 * sx, e + 6 * sx, e + 7 * sx);
+        down[k] = _mm_set1_epi32((int32_t)step_y[k]);
+    }
+    block_mask m = 0;
+    for (int j = 0; j < BLOCK; j++) {
+        __m128i l = _mm_or_si128(_mm_or_si128(left[0], left[1]), left[2]);
+        __m128i r = _mm_or_si128(_mm_or_si128(right[0], right[1]), right[2]);
+        /* a clear sign bit: all three edges non-negative at that pixel */
+        unsigned negative = (unsigned)_mm_movemask_ps(_mm_castsi128_ps(l)) |
+                            (unsigned)_mm_movemask_ps(_mm_castsi128_ps(r)) << 4;
+        m |= (block_mask)(~negative & 0xffu) << (j * BLOCK);
+        for (int k = 0; k < 3; k++) {
+            left[k] = _mm_add_epi32(left[k], down[k]);
+            right[k] = _mm_add_epi32(right[k], down[k]);
+        }
+    }
+    return m;
+}
+#else
+static block_mask partial_block(const int64_t e00[3], const int64_t step_x[3],
+                                const int64_t step_y[3])
+{
+    return partial_block_int64(e00, step_x, step_y);
+}
+#endif
 
 /* Fixed path. E at pixel centre (X, Y) in sub-pixel units: a X + b Y + c; one pixel to the
  * right adds a 2^S, one pixel down adds b 2^S. */
@@ -64,19 +137,11 @@ static block_mask coverage_fixed(const lum_setup_triangle *t, int bx, int by, lu
         stats->blocks_accepted_whole++;
         return box;
     }
-    block_mask m = 0;
-    for (int j = 0; j < BLOCK; j++) {
-        int64_t e[3];
-        for (int k = 0; k < 3; k++)
-            e[k] = e00[k] + j * step_y[k];
-        for (int i = 0; i < BLOCK; i++) {
-            if ((e[0] | e[1] | e[2]) >= 0) /* all three non-negative: the sign bits are clear */
-                m |= (block_mask)1 << (j * BLOCK + i);
-            for (int k = 0; k < 3; k++)
-                e[k] += step_x[k];
-        }
-    }
-    return m & box;
+    /* An edge that holds over the whole block decides nothing: it becomes E = 0 there. */
+    for (int k = 0; k < 3; k++)
+        if (whole[k])
+            e00[k] = step_x[k] = step_y[k] = 0;
+    return partial_block(e00, step_x, step_y) & box;
 }
 
 static block_mask coverage_float(const lum_setup_triangle *t, int bx, int by)
