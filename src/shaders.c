@@ -101,6 +101,42 @@ static lum_vec4 lit_per_vertex_vs(const void *uniforms, const lum_vertex_in *in,
     return clip_position(&u->transform, in->position);
 }
 
+/* lit_per_vertex_vs over a batch, for a material the same at every vertex (no colour
+ * material): the positions and normals moved to eye space as there, then the batch
+ * lighting (lighting_batch.c), which gives lum_light_evaluate's colours bit for bit. */
+static void lit_per_vertex_batch(const void *uniforms, const lum_vertex_in *in, int count,
+                                 lum_clip_vertex *out)
+{
+    const lum_lighting_uniforms *u = uniforms;
+    const float alpha = clamp01(u->material.alpha);
+    for (int start = 0; start < count; start += LUM_LIGHT_BATCH) {
+        int n = count - start < LUM_LIGHT_BATCH ? count - start : LUM_LIGHT_BATCH;
+        float px[LUM_LIGHT_BATCH], py[LUM_LIGHT_BATCH], pz[LUM_LIGHT_BATCH];
+        float nx[LUM_LIGHT_BATCH], ny[LUM_LIGHT_BATCH], nz[LUM_LIGHT_BATCH];
+        float r[LUM_LIGHT_BATCH], g[LUM_LIGHT_BATCH], b[LUM_LIGHT_BATCH];
+        for (int i = 0; i < n; i++) {
+            const lum_vertex_in *v = &in[start + i];
+            lum_vec3 p_eye = lum_mat4_mul_point(&u->transform.modelview, v->position);
+            lum_vec3 n_eye = lum_mat3_mul_vec3(&u->transform.normal_matrix, v->normal);
+            px[i] = p_eye.x;
+            py[i] = p_eye.y;
+            pz[i] = p_eye.z;
+            nx[i] = n_eye.x;
+            ny[i] = n_eye.y;
+            nz[i] = n_eye.z;
+            out[start + i].position = clip_position(&u->transform, v->position);
+        }
+        lum_light_evaluate_batch(&u->batch, n, px, py, pz, nx, ny, nz, r, g, b);
+        for (int i = 0; i < n; i++) {
+            float *o = out[start + i].varyings;
+            o[VERTEX_LIT_R] = clamp01(r[i]);
+            o[VERTEX_LIT_G] = clamp01(g[i]);
+            o[VERTEX_LIT_B] = clamp01(b[i]);
+            o[VERTEX_LIT_A] = alpha;
+        }
+    }
+}
+
 /* Flat and Gouraud writing one part of the equation: computed at the vertex like the colour,
  * but not clamped, so the parts add up to the unclamped sum wherever they are interpolated. */
 static lum_vec4 output_per_vertex_vs(const void *uniforms, const lum_vertex_in *in, float *out)
@@ -225,6 +261,9 @@ lum_program lum_program_lit(lum_shading shading, const lum_lighting_uniforms *un
         return p;
     }
     p.vertex = uniforms->output == LUM_OUTPUT_COLOR ? lit_per_vertex_vs : output_per_vertex_vs;
+    if (uniforms->output == LUM_OUTPUT_COLOR && uniforms->batch_ready &&
+        uniforms->color_material == LUM_COLOR_MATERIAL_NONE)
+        p.vertex_batch = lit_per_vertex_batch;
     p.fragment = interpolated_color_fs;
     p.varying_count = VERTEX_LIT_COUNT;
     for (int k = 0; k < p.varying_count; k++)

@@ -193,8 +193,8 @@ static void test_pow_unit_error_and_exact_cases(void **state)
     assert_true(lum_cosine_power(1.0000001f, 1e30f) == 1.0f); /* clamped first */
 }
 
-/* A render through the batch shader equals the same render through the general one, byte
- * for byte: the bench sphere's three lights (point, directional, spot with attenuation)
+/* A render through the batch shaders (Phong per fragment, flat and Gouraud per vertex)
+ * equals the same render through the general ones, byte for byte: the bench sphere's three lights (point, directional, spot with attenuation)
  * and a material with specular, Blinn and Phong, local and infinite viewer. */
 static const char SCENE[] =
     "size 96 96\n"
@@ -209,29 +209,34 @@ static const char SCENE[] =
     "material clay {\n ambient 0.2\n diffuse 0.8 0.45 0.3\n specular 0.6\n shininess 32\n}\n"
     "object sphere {\n parallels 12\n meridians 24\n material clay\n rotate -90 1 0 0\n}\n";
 
-/* before_draw of a render request: take the batch plan away, so the shader falls back to
- * lum_light_evaluate per fragment. */
+/* before_draw of a render request: take the batch plan away, so the shaders fall back to
+ * lum_light_evaluate per fragment (Phong) or per vertex (flat, Gouraud); ctx is the
+ * shading mode. */
 static void general_path(void *ctx, int object_index, const lum_draw_call *call)
 {
-    (void)ctx;
     (void)object_index;
     lum_lighting_uniforms *u = (lum_lighting_uniforms *)call->program.uniforms;
     u->batch_ready = false;
-    ((lum_draw_call *)call)->program = lum_program_lit(LUM_SHADING_PHONG, u);
+    ((lum_draw_call *)call)->program = lum_program_lit(*(const lum_shading *)ctx, u);
 }
 
 static void test_render_batch_equals_general(void **state)
 {
     (void)state;
-    for (int variant = 0; variant < 4; variant++) {
+    static const lum_shading shadings[] = {LUM_SHADING_PHONG, LUM_SHADING_GOURAUD,
+                                           LUM_SHADING_FLAT};
+    for (int variant = 0; variant < 12; variant++) {
+        lum_shading shading = shadings[variant / 4];
         lum_scene scene;
         lum_error err = {0};
         assert_true(lum_scene_parse(SCENE, "batch.scene", &scene, &err));
+        scene.options.shading = shading;
         scene.light_model.specular_model = variant & 1 ? LUM_SPECULAR_PHONG : LUM_SPECULAR_BLINN;
         scene.light_model.local_viewer = !(variant & 2);
         lum_framebuffer fast = {0}, general = {0};
         lum_render_request plain = {.output = LUM_OUTPUT_COLOR};
-        lum_render_request slow = {.output = LUM_OUTPUT_COLOR, .before_draw = general_path};
+        lum_render_request slow = {
+            .output = LUM_OUTPUT_COLOR, .before_draw = general_path, .ctx = &shading};
         assert_true(lum_render_scene_with(&scene, &plain, &fast, NULL, &err));
         assert_true(lum_render_scene_with(&scene, &slow, &general, NULL, &err));
         long lit = 0;

@@ -77,11 +77,7 @@ typedef struct {
     double seconds_vertex, seconds_clip, seconds_setup, seconds_raster;
 } lum_stats;
 
-/* ---- vertex stage output, clip stage in/out ---- */
-typedef struct {
-    lum_vec4 position; /* clip space */
-    float varyings[LUM_MAX_VARYINGS];
-} lum_clip_vertex;
+/* ---- vertex stage output, clip stage in/out: lum_clip_vertex (shader.h) ---- */
 
 /* Run the vertex shader on each of `count` vertices (vertex.c). */
 void lum_shade_vertices(const lum_program *p, const lum_vertex_in *in, int count,

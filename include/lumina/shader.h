@@ -68,12 +68,25 @@ typedef struct {
 typedef void (*lum_fragment_shader_fn)(const void *uniforms, const lum_fragment_batch *batch,
                                        lum_vec4 *out);
 
+/* A vertex as the vertex stage leaves it: the clip-space position and the varyings. */
+typedef struct {
+    lum_vec4 position; /* clip space */
+    float varyings[LUM_MAX_VARYINGS];
+} lum_clip_vertex;
+
+/* Optional: the vertex shader over `count` vertices at once (out's varyings arrive zeroed),
+ * with exactly the results of calling the program's vertex shader on each; the built-in
+ * per-vertex lighting uses it to light a batch of vertices one light at a time. */
+typedef void (*lum_vertex_batch_fn)(const void *uniforms, const lum_vertex_in *in, int count,
+                                    lum_clip_vertex *out);
+
 typedef struct {
     lum_vertex_shader_fn vertex;
     lum_fragment_shader_fn fragment;
     const void *uniforms;
     int varying_count; /* 0..LUM_MAX_VARYINGS */
     lum_interp interp[LUM_MAX_VARYINGS];
+    lum_vertex_batch_fn vertex_batch; /* NULL: the vertex shader once per vertex */
 } lum_program;
 
 /* ---- the built-in programs (shaders.c) ---- */
