@@ -397,6 +397,66 @@ static void test_fine_mesh_approaches_analytic(void **state)
     lum_framebuffer_free(&mesh);
 }
 
+/* The fast renderer's error against the ideal sphere, inside the silhouette of both (the
+ * shading error alone): the largest channel difference and the RMSE over those pixels. */
+static void fast_error_inside(int parallels, const char *shading, int *worst, double *rmse)
+{
+    char text[4096];
+    char extra[64];
+    snprintf(extra, sizeof extra, "shading %s\n", shading);
+    sphere_scene(text, sizeof text, parallels, extra);
+    lum_framebuffer exact, fast;
+    render_reference(text, 1, true, &exact);
+    render_fast(text, &fast);
+    double sum = 0;
+    long n = 0;
+    *worst = 0;
+    for (int y = 0; y < 96; y++)
+        for (int x = 0; x < 96; x++)
+            if (interior_in_both(&exact, &fast, x, y)) {
+                const uint8_t *p = pixel(&exact, x, y), *q = pixel(&fast, x, y);
+                for (int c = 0; c < 3; c++)
+                    sum += (double)(p[c] - q[c]) * (p[c] - q[c]);
+                n += 3;
+                int d = channel_difference(&exact, &fast, x, y);
+                *worst = d > *worst ? d : *worst;
+            }
+    assert_true(n > 3 * 4000); /* most of the disc */
+    *rmse = sqrt(sum / (double)n);
+    lum_framebuffer_free(&exact);
+    lum_framebuffer_free(&fast);
+}
+
+/* Phong shading of a finely tessellated sphere (128 x 256) is within 1 step of the ideal
+ * sphere everywhere inside the silhouette (measured: max 1, RMSE 0.089; asserted: max 1,
+ * RMSE below 0.25); and on a coarse one (16 x 32) Gouraud's error is much larger than
+ * Phong's, the lesson of per-vertex against per-fragment lighting (measured: Gouraud max
+ * 62, RMSE 5.68; Phong max 4, RMSE 0.74; asserted: Gouraud's RMSE above twice Phong's, a
+ * margin of almost 4, and its max above Phong's). */
+static void test_fast_phong_fine_sphere_near_analytic(void **state)
+{
+    (void)state;
+    int worst;
+    double rmse;
+    fast_error_inside(128, "phong", &worst, &rmse);
+    print_message("phong 128: max %d, rmse %.3f\n", worst, rmse);
+    assert_in_range(worst, 0, 1);
+    assert_true(rmse < 0.25);
+}
+
+static void test_gouraud_error_above_phong_on_coarse_sphere(void **state)
+{
+    (void)state;
+    int g_worst, p_worst;
+    double g_rmse, p_rmse;
+    fast_error_inside(16, "gouraud", &g_worst, &g_rmse);
+    fast_error_inside(16, "phong", &p_worst, &p_rmse);
+    print_message("16 stacks: gouraud max %d rmse %.3f, phong max %d rmse %.3f\n", g_worst, g_rmse,
+                  p_worst, p_rmse);
+    assert_true(g_rmse > 2.0 * p_rmse);
+    assert_true(g_worst > p_worst);
+}
+
 /* An 8 x 16 sphere is a polyhedron inscribed in the sphere: its silhouette lies inside the
  * exact one, so every pixel it covers the analytic sphere covers too, and a ring of pixels
  * along the silhouette is covered by the analytic sphere alone. */
@@ -732,6 +792,8 @@ int main(void)
         cmocka_unit_test(test_samples_average_partial_coverage),
         cmocka_unit_test(test_samples_interior_unchanged),
         cmocka_unit_test(test_fine_mesh_approaches_analytic),
+        cmocka_unit_test(test_fast_phong_fine_sphere_near_analytic),
+        cmocka_unit_test(test_gouraud_error_above_phong_on_coarse_sphere),
         cmocka_unit_test(test_coarse_mesh_differs_at_silhouette),
         cmocka_unit_test(test_lab09_colors_analytic_match_mesh),
         cmocka_unit_test(test_cull_matches_mesh),
