@@ -36,27 +36,15 @@ static void count_setup_result(lum_setup_result r, lum_stats *stats)
         stats->triangles_outside++;
 }
 
-/* Every counter and time of `from` added to `to` (the threads' stats into the draw's). */
-static void stats_add(lum_stats *to, const lum_stats *from)
+/* The raster stage's counters of one thread added to the draw's (the others are counted
+ * on the calling thread). */
+static void add_raster_stats(lum_stats *to, const lum_stats *from)
 {
-    to->vertices_shaded += from->vertices_shaded;
-    to->triangles_in += from->triangles_in;
-    to->triangles_discarded_nonfinite += from->triangles_discarded_nonfinite;
-    to->triangles_outside += from->triangles_outside;
-    to->triangles_clipped += from->triangles_clipped;
-    to->clip_triangles_out += from->clip_triangles_out;
-    to->triangles_zero_area += from->triangles_zero_area;
-    to->triangles_culled += from->triangles_culled;
-    to->triangles_rasterized += from->triangles_rasterized;
     to->blocks_visited += from->blocks_visited;
     to->blocks_rejected += from->blocks_rejected;
     to->blocks_accepted_whole += from->blocks_accepted_whole;
     to->fragments_covered += from->fragments_covered;
     to->fragments_passed_depth += from->fragments_passed_depth;
-    to->seconds_vertex += from->seconds_vertex;
-    to->seconds_clip += from->seconds_clip;
-    to->seconds_setup += from->seconds_setup;
-    to->seconds_raster += from->seconds_raster;
 }
 
 static void draw_piece(lum_framebuffer *fb, const lum_draw_call *call, const lum_clip_vertex *a,
@@ -152,46 +140,29 @@ static void draw_immediate(lum_framebuffer *fb, const lum_draw_call *call,
     }
 }
 
-/* ---- the threaded draw: set up in parallel, bin to screen tiles, rasterize tiles in parallel ----
+/* ---- the threaded draw: setup in order, bin to screen tiles, rasterize tiles in parallel ----
  *
- * The triangles go through in chunks. Each thread clips and sets up one contiguous range of
- * the chunk into its own lane (clip pieces get their vertices from the lane's pool); the
- * lanes are then binned to 64x64 tiles in thread order, which is submission order, and each
- * tile is rasterized by one thread, its triangles in that order. So every pixel sees the
- * same fragments in the same order as on one thread: the image is the same byte for byte
- * for any thread count. A lane sized for one piece per triangle can overflow when clipping
- * makes many pieces; that chunk is then set up again on the calling thread alone, flushing
- * as its buffer fills (the same order, so the same image). */
+ * Each tile is rasterized by one thread, its triangles in submission order, so every
+ * pixel sees the same fragments in the same order as on one thread: the image is the same
+ * byte for byte for any thread count. Triangles are set up on the calling thread into a
+ * bounded buffer (clip pieces get their vertices from a pool of the same lifetime); when
+ * either fills up, or at the end, the buffer is binned and rasterized ("flushed"). */
 
-#define TILE 64        /* pixels; a multiple of the raster's 8x8 blocks */
-#define CHUNK 4096     /* input triangles set up between two rasterizations */
-#define LANE_SLACK 256 /* pieces beyond one a triangle a lane may hold (clipping) */
-#define LANE_CLIP_VERTICES 2048
-
-typedef struct {
-    lum_setup_triangle *tris;
-    int count, cap;
-    lum_clip_vertex *pool;
-    int pool_count;
-    bool overflow; /* ran out of room: the chunk is set up again serially */
-    lum_stats stats;
-} setup_lane;
+#define TILE 64                /* pixels; a multiple of the raster's 8x8 blocks */
+#define PENDING_TRIANGLES 4096 /* set-up triangles between two flushes */
+#define PENDING_CLIP_VERTICES 4096
 
 typedef struct {
     lum_framebuffer *fb;
     const lum_draw_call *call;
-    const lum_clip_vertex *shaded;
-    lum_clip_planes planes;
-    int threads;
-    int chunk_begin, chunk_end;
-    setup_lane lanes[LUM_MAX_THREADS];
-    /* the triangles to bin, in submission order */
-    const lum_setup_triangle **order;
-    int order_count, order_cap;
+    lum_setup_triangle *tris;
+    int tri_count;
+    lum_clip_vertex *pool;
+    int pool_count;
     int tiles_x, tiles_y;
-    int *tile_first;                      /* tiles_x * tiles_y + 1 offsets into tile_tris */
-    const lum_setup_triangle **tile_tris; /* per tile, in submission order */
-    long tile_tris_cap;
+    int *tile_first; /* tiles_x * tiles_y + 1 offsets into tile_tris */
+    int *tile_tris;  /* triangle numbers per tile, in submission order */
+    int tile_tris_cap;
     atomic_int next_tile;
     lum_stats thread_stats[LUM_MAX_THREADS];
 } tiled_draw;
@@ -205,41 +176,41 @@ static void tile_range(const lum_setup_triangle *t, int *tx0, int *ty0, int *tx1
     *ty1 = t->max_y / TILE;
 }
 
-/* Counting sort of d->order into the tiles (CSR lists). */
+/* Counting sort of the pending triangles into their tiles (CSR lists). */
 static bool bin_triangles(tiled_draw *d)
 {
     int tiles = d->tiles_x * d->tiles_y;
     for (int k = 0; k <= tiles; k++)
         d->tile_first[k] = 0;
     long refs = 0;
-    for (int i = 0; i < d->order_count; i++) {
+    for (int i = 0; i < d->tri_count; i++) {
         int tx0, ty0, tx1, ty1;
-        tile_range(d->order[i], &tx0, &ty0, &tx1, &ty1);
+        tile_range(&d->tris[i], &tx0, &ty0, &tx1, &ty1);
         for (int ty = ty0; ty <= ty1; ty++)
             for (int tx = tx0; tx <= tx1; tx++)
                 d->tile_first[ty * d->tiles_x + tx + 1]++;
         refs += (long)(tx1 - tx0 + 1) * (ty1 - ty0 + 1);
     }
     if (refs > d->tile_tris_cap) {
-        const lum_setup_triangle **grown = realloc(d->tile_tris, (size_t)refs * sizeof *grown);
+        int *grown = realloc(d->tile_tris, (size_t)refs * sizeof *grown);
         if (!grown)
             return false;
         d->tile_tris = grown;
-        d->tile_tris_cap = refs;
+        d->tile_tris_cap = (int)refs;
     }
     for (int k = 0; k < tiles; k++)
         d->tile_first[k + 1] += d->tile_first[k];
-    /* fill with a cursor per tile, reusing the counts: next[k + 1] starts at first[k] */
-    int *next = d->tile_first;
+    /* fill with a cursor per tile, reusing the counts: next = first, moving up */
+    int *next = d->tile_first; /* shifted below: next[k] starts at first[k] */
     for (int k = tiles; k > 0; k--)
         next[k] = next[k - 1];
     next[0] = 0;
-    for (int i = 0; i < d->order_count; i++) {
+    for (int i = 0; i < d->tri_count; i++) {
         int tx0, ty0, tx1, ty1;
-        tile_range(d->order[i], &tx0, &ty0, &tx1, &ty1);
+        tile_range(&d->tris[i], &tx0, &ty0, &tx1, &ty1);
         for (int ty = ty0; ty <= ty1; ty++)
             for (int tx = tx0; tx <= tx1; tx++)
-                d->tile_tris[next[ty * d->tiles_x + tx + 1]++] = d->order[i];
+                d->tile_tris[next[ty * d->tiles_x + tx + 1]++] = i;
     }
     /* now next[k + 1] = the end of tile k = first[k + 1]: tile_first is the CSR index */
     return true;
@@ -258,15 +229,14 @@ static void raster_tiles_job(void *ctx, int thread)
         int x1 = x0 + TILE - 1 < d->fb->width - 1 ? x0 + TILE - 1 : d->fb->width - 1;
         int y1 = y0 + TILE - 1 < d->fb->height - 1 ? y0 + TILE - 1 : d->fb->height - 1;
         for (int k = d->tile_first[tile]; k < d->tile_first[tile + 1]; k++)
-            lum_raster_triangle_in_tile(d->fb, d->tile_tris[k], &d->call->program, d->call->depth,
-                                        x0, y0, x1, y1, stats);
+            lum_raster_triangle_in_tile(d->fb, &d->tris[d->tile_tris[k]], &d->call->program,
+                                        d->call->depth, x0, y0, x1, y1, stats);
     }
 }
 
-/* Bin d->order and rasterize it on every thread. */
-static bool raster_order(tiled_draw *d, lum_stats *stats)
+static bool flush(tiled_draw *d, lum_stats *stats)
 {
-    if (d->order_count == 0)
+    if (d->tri_count == 0)
         return true;
     double t0 = now(d->call->measure_time);
     if (!bin_triangles(d))
@@ -274,181 +244,30 @@ static bool raster_order(tiled_draw *d, lum_stats *stats)
     atomic_store(&d->next_tile, 0);
     lum_thread_pool_run(d->call->pool, raster_tiles_job, d);
     stats->seconds_raster += now(d->call->measure_time) - t0;
-    d->order_count = 0;
+    d->tri_count = 0;
+    d->pool_count = 0;
     return true;
 }
 
-static bool order_push(tiled_draw *d, const lum_setup_triangle *t)
+/* Set up one piece into the pending buffer; false when setup rejected it. */
+static void setup_pending(tiled_draw *d, const lum_clip_vertex *a, const lum_clip_vertex *b,
+                          const lum_clip_vertex *c, const float *provoking, bool clipped,
+                          unsigned outline_edges, lum_stats *stats)
 {
-    if (d->order_count == d->order_cap) {
-        int cap = d->order_cap ? 2 * d->order_cap : CHUNK + LANE_SLACK;
-        const lum_setup_triangle **grown = realloc(d->order, (size_t)cap * sizeof *grown);
-        if (!grown)
-            return false;
-        d->order = grown;
-        d->order_cap = cap;
-    }
-    d->order[d->order_count++] = t;
-    return true;
-}
-
-/* Set up one piece at the end of the lane; false when there is no room (overflow). */
-static bool lane_setup(const tiled_draw *d, setup_lane *lane, const lum_clip_vertex *a,
-                       const lum_clip_vertex *b, const lum_clip_vertex *c, const float *provoking,
-                       bool clipped, unsigned outline_edges)
-{
-    if (lane->count == lane->cap) {
-        lane->overflow = true;
-        return false;
-    }
     const lum_draw_call *call = d->call;
     double t0 = now(call->measure_time);
-    lum_setup_triangle *t = &lane->tris[lane->count];
+    lum_setup_triangle *t = &d->tris[d->tri_count];
     lum_setup_result r = lum_setup(t, a, b, c, provoking, d->fb->width, d->fb->height, call->raster,
                                    call->subpixel_bits, call->cull);
-    lane->stats.seconds_setup += now(call->measure_time) - t0;
+    stats->seconds_setup += now(call->measure_time) - t0;
     if (r != LUM_SETUP_OK) {
-        count_setup_result(r, &lane->stats);
-        return true;
+        count_setup_result(r, stats);
+        return;
     }
     t->clipped = clipped;
     t->outline_edges = outline_edges;
-    lane->stats.triangles_rasterized++;
-    lane->count++;
-    return true;
-}
-
-/* Clip and set up triangles [begin, end) into the lane (reset first). */
-static void lane_run(const tiled_draw *d, setup_lane *lane, int begin, int end)
-{
-    lane->count = lane->pool_count = 0;
-    lane->overflow = false;
-    lane->stats = (lum_stats){0};
-    for (int i = begin; i < end && !lane->overflow; i++) {
-        const lum_clip_vertex *v[3];
-        lum_clip_vertex poly[LUM_CLIP_MAX_VERTICES];
-        bool clipped;
-        int n =
-            clip_triangle_at(d->call, &d->planes, d->shaded, i, v, poly, &clipped, &lane->stats);
-        if (n == 0)
-            continue;
-        const float *provoking = v[2]->varyings;
-        if (!clipped) {
-            lane_setup(d, lane, v[0], v[1], v[2], provoking, false, 7u);
-            continue;
-        }
-        if (lane->pool_count + n > LANE_CLIP_VERTICES) {
-            lane->overflow = true;
-            break;
-        }
-        lum_clip_vertex *kept = &lane->pool[lane->pool_count];
-        for (int k = 0; k < n; k++)
-            kept[k] = poly[k];
-        lane->pool_count += n;
-        for (int k = 1; k + 1 < n; k++) {
-            lane->stats.clip_triangles_out++;
-            if (!lane_setup(d, lane, &kept[0], &kept[k], &kept[k + 1], provoking, true,
-                            fan_outline(k, n)))
-                break;
-        }
-    }
-}
-
-/* Thread t sets up its share of the chunk: [begin + len t / T, begin + len (t + 1) / T). */
-static void setup_chunk_job(void *ctx, int thread)
-{
-    tiled_draw *d = ctx;
-    long len = d->chunk_end - d->chunk_begin;
-    int begin = d->chunk_begin + (int)(len * thread / d->threads);
-    int end = d->chunk_begin + (int)(len * (thread + 1) / d->threads);
-    lane_run(d, &d->lanes[thread], begin, end);
-}
-
-/* The overflow path: the chunk on the calling thread alone, in pieces that fit lane 0,
- * each rasterized before the next (the same order as every other path). */
-static bool chunk_serially(tiled_draw *d, lum_stats *stats)
-{
-    setup_lane *lane = &d->lanes[0];
-    int i = d->chunk_begin;
-    while (i < d->chunk_end) {
-        /* as many triangles as surely fit: each makes at most LUM_CLIP_MAX_VERTICES - 2
-         * pieces from LUM_CLIP_MAX_VERTICES vertices */
-        int room = lane->cap / (LUM_CLIP_MAX_VERTICES - 2);
-        int pool_room = LANE_CLIP_VERTICES / LUM_CLIP_MAX_VERTICES;
-        int step = room < pool_room ? room : pool_room;
-        int end = i + step < d->chunk_end ? i + step : d->chunk_end;
-        lane_run(d, lane, i, end);
-        stats_add(stats, &lane->stats);
-        for (int k = 0; k < lane->count; k++)
-            if (!order_push(d, &lane->tris[k]))
-                return false;
-        if (!raster_order(d, stats))
-            return false;
-        i = end;
-    }
-    return true;
-}
-
-static bool draw_chunk(tiled_draw *d, lum_stats *stats)
-{
-    lum_thread_pool_run(d->call->pool, setup_chunk_job, d);
-    for (int t = 0; t < d->threads; t++)
-        if (d->lanes[t].overflow)
-            return chunk_serially(d, stats);
-    for (int t = 0; t < d->threads; t++) {
-        stats_add(stats, &d->lanes[t].stats);
-        for (int k = 0; k < d->lanes[t].count; k++)
-            if (!order_push(d, &d->lanes[t].tris[k]))
-                return false;
-    }
-    return raster_order(d, stats);
-}
-
-static void tiled_draw_free(tiled_draw *d)
-{
-    for (int t = 0; t < LUM_MAX_THREADS; t++) {
-        free(d->lanes[t].tris);
-        free(d->lanes[t].pool);
-    }
-    free(d->order);
-    free(d->tile_first);
-    free(d->tile_tris);
-    free(d);
-}
-
-static bool draw_tiled(lum_framebuffer *fb, const lum_draw_call *call,
-                       const lum_clip_vertex *shaded, lum_stats *stats, lum_error *err)
-{
-    tiled_draw *d = calloc(1, sizeof *d);
-    if (!d)
-        return lum_fail_oom(err, NULL);
-    d->fb = fb;
-    d->call = call;
-    d->shaded = shaded;
-    d->planes = lum_clip_planes_for_viewport(fb->width, fb->height, call->finite_far);
-    d->threads = lum_thread_pool_size(call->pool);
-    d->tiles_x = (fb->width + TILE - 1) / TILE;
-    d->tiles_y = (fb->height + TILE - 1) / TILE;
-    d->tile_first = malloc(((size_t)d->tiles_x * d->tiles_y + 1) * sizeof *d->tile_first);
-    bool ok = d->tile_first != NULL;
-    int lane_cap = CHUNK / d->threads + 1 + LANE_SLACK;
-    for (int t = 0; ok && t < d->threads; t++) {
-        d->lanes[t].cap = lane_cap;
-        d->lanes[t].tris = malloc((size_t)lane_cap * sizeof *d->lanes[t].tris);
-        d->lanes[t].pool = malloc(LANE_CLIP_VERTICES * sizeof *d->lanes[t].pool);
-        ok = d->lanes[t].tris && d->lanes[t].pool;
-    }
-    for (int c = 0; ok && c < call->triangle_count; c += CHUNK) {
-        d->chunk_begin = c;
-        d->chunk_end = call->triangle_count - c < CHUNK ? call->triangle_count : c + CHUNK;
-        ok = draw_chunk(d, stats);
-    }
-    if (!ok)
-        lum_fail_oom(err, NULL);
-    for (int t = 0; t < d->threads; t++)
-        stats_add(stats, &d->thread_stats[t]);
-    tiled_draw_free(d);
-    return ok;
+    stats->triangles_rasterized++;
+    d->tri_count++;
 }
 
 typedef struct {
@@ -464,6 +283,62 @@ static void shade_vertices_job(void *ctx, int thread)
     long n = j->call->vertex_count;
     int lo = (int)(n * thread / threads), hi = (int)(n * (thread + 1) / threads);
     lum_shade_vertices(&j->call->program, j->call->vertices + lo, hi - lo, j->shaded + lo);
+}
+
+static bool draw_tiled(lum_framebuffer *fb, const lum_draw_call *call,
+                       const lum_clip_vertex *shaded, lum_stats *stats, lum_error *err)
+{
+    tiled_draw *d = calloc(1, sizeof *d);
+    if (!d)
+        return lum_fail_oom(err, NULL);
+    d->fb = fb;
+    d->call = call;
+    d->tiles_x = (fb->width + TILE - 1) / TILE;
+    d->tiles_y = (fb->height + TILE - 1) / TILE;
+    d->tris = malloc(PENDING_TRIANGLES * sizeof *d->tris);
+    d->pool = malloc(PENDING_CLIP_VERTICES * sizeof *d->pool);
+    d->tile_first = malloc(((size_t)d->tiles_x * d->tiles_y + 1) * sizeof *d->tile_first);
+    bool ok = d->tris && d->pool && d->tile_first;
+    lum_clip_planes planes = lum_clip_planes_for_viewport(fb->width, fb->height, call->finite_far);
+    for (int i = 0; ok && i < call->triangle_count; i++) {
+        const lum_clip_vertex *v[3];
+        lum_clip_vertex poly[LUM_CLIP_MAX_VERTICES];
+        bool clipped;
+        int n = clip_triangle_at(call, &planes, shaded, i, v, poly, &clipped, stats);
+        if (n == 0)
+            continue;
+        int pieces = clipped ? n - 2 : 1;
+        if ((d->tri_count + pieces > PENDING_TRIANGLES ||
+             (clipped && d->pool_count + n > PENDING_CLIP_VERTICES)) &&
+            !(ok = flush(d, stats)))
+            break;
+        const float *provoking = v[2]->varyings;
+        if (!clipped) {
+            setup_pending(d, v[0], v[1], v[2], provoking, false, 7u, stats);
+            continue;
+        }
+        lum_clip_vertex *kept = &d->pool[d->pool_count];
+        for (int k = 0; k < n; k++)
+            kept[k] = poly[k];
+        d->pool_count += n;
+        for (int k = 1; k + 1 < n; k++) {
+            stats->clip_triangles_out++;
+            setup_pending(d, &kept[0], &kept[k], &kept[k + 1], provoking, true, fan_outline(k, n),
+                          stats);
+        }
+    }
+    ok = ok && flush(d, stats);
+    if (!ok)
+        lum_fail_oom(err, NULL);
+    int threads = lum_thread_pool_size(call->pool);
+    for (int t = 0; t < threads; t++)
+        add_raster_stats(stats, &d->thread_stats[t]);
+    free(d->tris);
+    free(d->pool);
+    free(d->tile_first);
+    free(d->tile_tris);
+    free(d);
+    return ok;
 }
 
 bool lum_draw(lum_framebuffer *fb, const lum_draw_call *call, lum_stats *stats, lum_error *err)

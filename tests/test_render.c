@@ -394,9 +394,9 @@ static void test_obj_materials_render(void **state)
 /* The threaded draw bins triangles to 64x64 tiles and rasterizes the tiles in parallel;
  * each pixel must still see the same fragments in the same order, so the image and the
  * depth buffer are the same byte for byte for every thread count. The scene is built to
- * reach every part of that path: a sphere of 9216 triangles (more than one chunk of
- * triangles, so several rasterizations), planes that the near plane cuts (clipped pieces
- * from the lanes' vertex pools, and more of them than a lane holds), triangles larger than a tile, an image whose size is not a
+ * reach every part of that path: a sphere of 9216 triangles (more than one buffer of
+ * pending triangles, so several flushes), a plane that the near plane cuts (clipped pieces
+ * from the vertex pool), triangles larger than a tile, an image whose size is not a
  * multiple of the tile, and all three shading modes and both raster paths. */
 static const char THREADS_SCENE[] =
     "size 203 149\n"
@@ -408,10 +408,7 @@ static const char THREADS_SCENE[] =
     " attenuation 1 0.1 0.02\n}\n"
     "material shiny {\n diffuse 0.8 0.45 0.3\n specular 0.6\n shininess 32\n}\n"
     "object sphere {\n parallels 48\n meridians 96\n material shiny\n}\n"
-    "object plane {\n size 8\n segments 3\n rotate -80 1 0 0\n translate 0 -0.6 1\n}\n"
-    /* a fine plane the near plane cuts along 2 x 300 triangles: more clip pieces and clip
-     * vertices than a thread's setup lane holds, so the chunk is set up again serially */
-    "object plane {\n size 8\n segments 300\n rotate -88 1 0 0\n translate 0 -0.9 1.2\n}\n";
+    "object plane {\n size 8\n segments 3\n rotate -80 1 0 0\n translate 0 -0.6 1\n}\n";
 
 static void render_with_threads(lum_scene *scene, int threads, lum_framebuffer *fb,
                                 lum_stats *stats)
