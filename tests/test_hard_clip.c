@@ -1,4 +1,4 @@
-/* test_hard_clip.c: the hard cases of homogeneous clipping (issue 5, docs/hard-cases.md;
+/* test_hard_clip.c: the hard cases of homogeneous clipping (issue 5, docs/accuracy.md, "Hard cases";
  * background in the shared reference notes, sections C1-C5).
  *
  * Every image is compared with a double-precision analytic clip of the same clip-space

@@ -1,5 +1,5 @@
 /* test_hard_lighting.c: the hard cases of the lighting equation, end to end (issue 5,
- * docs/hard-cases.md; background in the shared reference notes, sections L1-L14).
+ * docs/accuracy.md, "Hard cases"; background in the shared reference notes, sections L1-L14).
  *
  * Each term alone is unit-tested in tests/test_lighting.c; the same hard cases at that level
  * live there and are cited here by name, not repeated:

@@ -1,5 +1,5 @@
 /* test_hard_raster.c: the hard cases of coverage, the fill rule, interpolation and depth
- * (issue 5, docs/hard-cases.md; background in the shared reference notes, sections R1-R9,
+ * (issue 5, docs/accuracy.md, "Hard cases"; background in the shared reference notes, sections R1-R9,
  * P1-P3).
  *
  * Triangles go in as clip-space vertices through lum_draw and come out as per-pixel fragment
@@ -494,7 +494,7 @@ static void test_one_subpixel_sliver(void **state)
 
 /* ---- edge-function overflow: the guard band's bound ---- */
 
-/* The bound (raster.h, docs/hard-cases.md): clipping keeps window coordinates within the
+/* The bound (raster.h, docs/accuracy.md, "Hard cases"): clipping keeps window coordinates within the
  * guard band, x in [W - G, G] and y in [H - G, G] for a W x H viewport (|ndc| <= 2G/W - 1),
  * G = LUM_GUARD_BAND_PIXELS = 2^16; setup accepts up to 2G. Snapped: |s| <= 2G 2^8 = 2^25,
  * edge coefficients a, b <= 2^26, c <= 2^26 2^25 2 = 2^52, and E at a centre of the largest
