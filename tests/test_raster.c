@@ -59,7 +59,11 @@ static void counting_fs(const void *uniforms, const lum_fragment_batch *b, lum_v
 
 static lum_program counting_program(const counter_uniforms *u, lum_interp interp)
 {
-    lum_program p = {passthrough_vs, counting_fs, u, 1, {interp}};
+    lum_program p = {.vertex = passthrough_vs,
+                     .fragment = counting_fs,
+                     .uniforms = u,
+                     .varying_count = 1,
+                     .interp = {interp}};
     return p;
 }
 

@@ -26,8 +26,9 @@
  *           out[i] = (lum_vec4){0.5f + 0.5f * b->varying[0][i], 0.5f + 0.5f * b->varying[1][i],
  *                               0.5f + 0.5f * b->varying[2][i], 1};
  *   }
- *   lum_program p = {normal_vs, normal_fs, &uniforms, 3,
- *                    {LUM_INTERP_SMOOTH, LUM_INTERP_SMOOTH, LUM_INTERP_SMOOTH}};
+ *   lum_program p = {.vertex = normal_vs, .fragment = normal_fs, .uniforms = &uniforms,
+ *                    .varying_count = 3,
+ *                    .interp = {LUM_INTERP_SMOOTH, LUM_INTERP_SMOOTH, LUM_INTERP_SMOOTH}};
  */
 #ifndef LUMINA_SHADER_H
 #define LUMINA_SHADER_H
