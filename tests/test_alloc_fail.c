@@ -27,16 +27,13 @@ static char binary[1024], tmpdir[256];
 static int setup(void **state)
 {
     (void)state;
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/lumina-alloc-XXXXXX");
-    return mkdtemp(tmpdir) ? 0 : -1;
+    return cli_make_dir(tmpdir, sizeof tmpdir, "alloc") ? 0 : -1;
 }
 
 static int teardown(void **state)
 {
     (void)state;
-    char cmd[512];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    return system(cmd) == 0 ? 0 : -1;
+    return cli_remove_dir(tmpdir) ? 0 : -1;
 }
 
 static const char OLD[] = "the previous image";

@@ -30,16 +30,13 @@ static int setup(void **state)
     (void)state;
     if (!getcwd(cwd, sizeof cwd))
         return -1;
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/lumina-bad-XXXXXX");
-    return mkdtemp(tmpdir) ? 0 : -1;
+    return cli_make_dir(tmpdir, sizeof tmpdir, "bad") ? 0 : -1;
 }
 
 static int teardown(void **state)
 {
     (void)state;
-    char cmd[512];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    return system(cmd) == 0 ? 0 : -1;
+    return cli_remove_dir(tmpdir) ? 0 : -1;
 }
 
 static const char OLD[] = "an older image, which a failed run must not touch";

@@ -20,28 +20,20 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-static const char *lumina(void)
-{
-    const char *p = getenv("LUMINA");
-    return p && *p ? p : "./lumina";
-}
+#include "support/cli_run.h"
 
 static char tmpdir[256];
 
 static int setup_tmpdir(void **state)
 {
     (void)state;
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/lumina-cli-XXXXXX");
-    return mkdtemp(tmpdir) ? 0 : -1;
+    return cli_make_dir(tmpdir, sizeof tmpdir, "cli") ? 0 : -1;
 }
 
 static int remove_tmpdir(void **state)
 {
     (void)state;
-    char cmd[512];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    return system(cmd) == 0 ? 0 : -1;
+    return cli_remove_dir(tmpdir) ? 0 : -1;
 }
 
 /* Run lumina with `args` (a shell-quoted string); returns the exit status, stderr in err. */
@@ -49,7 +41,7 @@ static int run(const char *args, char *err, size_t err_size)
 {
     char cmd[4096], err_path[512];
     snprintf(err_path, sizeof err_path, "%s/stderr.txt", tmpdir);
-    snprintf(cmd, sizeof cmd, "%s %s >/dev/null 2>'%s' </dev/null", lumina(), args, err_path);
+    snprintf(cmd, sizeof cmd, "%s %s >/dev/null 2>'%s' </dev/null", cli_lumina(), args, err_path);
     int status = system(cmd);
     FILE *f = fopen(err_path, "r");
     size_t n = f ? fread(err, 1, err_size - 1, f) : 0;

@@ -20,6 +20,7 @@
 
 #include "lumina/compare.h"
 #include "lumina/image.h"
+#include "support/cli_run.h"
 
 /* The known pattern: 3 x 2 pixels, background (10, 20, 30) (pixel 0,0 of A).
  *
@@ -271,27 +272,18 @@ static void test_heatmap_pixels_and_legend(void **state)
 
 /* ---- the command ---- */
 
-static const char *lumina(void)
-{
-    const char *p = getenv("LUMINA");
-    return p && *p ? p : "./lumina";
-}
-
 static char tmpdir[256];
 
 static int setup_tmpdir(void **state)
 {
     (void)state;
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/lumina-compare-XXXXXX");
-    return mkdtemp(tmpdir) ? 0 : -1;
+    return cli_make_dir(tmpdir, sizeof tmpdir, "compare") ? 0 : -1;
 }
 
 static int remove_tmpdir(void **state)
 {
     (void)state;
-    char cmd[512];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    return system(cmd) == 0 ? 0 : -1;
+    return cli_remove_dir(tmpdir) ? 0 : -1;
 }
 
 static void read_text(const char *path, char *out, size_t size)
@@ -309,7 +301,7 @@ static int run_compare(const char *args, char *out, size_t out_size, char *err, 
     char cmd[4096], out_path[512], err_path[512];
     snprintf(out_path, sizeof out_path, "%s/stdout.txt", tmpdir);
     snprintf(err_path, sizeof err_path, "%s/stderr.txt", tmpdir);
-    snprintf(cmd, sizeof cmd, "%s compare %s >'%s' 2>'%s' </dev/null", lumina(), args, out_path,
+    snprintf(cmd, sizeof cmd, "%s compare %s >'%s' 2>'%s' </dev/null", cli_lumina(), args, out_path,
              err_path);
     int status = system(cmd);
     read_text(out_path, out, out_size);

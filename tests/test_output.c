@@ -39,8 +39,7 @@ static const char SCENE[] =
 static int setup(void **state)
 {
     (void)state;
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/lumina-output-XXXXXX");
-    if (!mkdtemp(tmpdir))
+    if (!cli_make_dir(tmpdir, sizeof tmpdir, "output"))
         return -1;
     snprintf(scene, sizeof scene, "%s/noisy.scene", tmpdir);
     return cli_write_file(scene, SCENE, sizeof SCENE - 1) ? 0 : -1;
@@ -49,9 +48,7 @@ static int setup(void **state)
 static int teardown(void **state)
 {
     (void)state;
-    char cmd[512];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    return system(cmd) == 0 ? 0 : -1;
+    return cli_remove_dir(tmpdir) ? 0 : -1;
 }
 
 /* Run lumina render scene -o out [extra] in a child whose files may not grow past

@@ -141,3 +141,16 @@ int cli_count_entries(const char *dir, const char *part)
     closedir(d);
     return n;
 }
+
+bool cli_make_dir(char *dir, size_t size, const char *tag)
+{
+    snprintf(dir, size, "/tmp/lumina-%s-XXXXXX", tag);
+    return mkdtemp(dir) != NULL;
+}
+
+bool cli_remove_dir(const char *dir)
+{
+    char cmd[512];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    return system(cmd) == 0;
+}

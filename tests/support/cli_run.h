@@ -1,5 +1,5 @@
 /* cli_run.h: running the lumina command from a test and reading what it left behind
- * (test_bad_inputs, test_output, test_alloc_fail). */
+ * (test_bad_inputs, test_output, test_alloc_fail, test_cli, test_compare). */
 #ifndef LUMINA_TESTS_CLI_RUN_H
 #define LUMINA_TESTS_CLI_RUN_H
 
@@ -22,6 +22,11 @@ bool cli_one_diagnostic(const char *err, const char *file);
 char *cli_read_file(const char *path, size_t *size);
 bool cli_write_file(const char *path, const void *data, size_t size);
 bool cli_exists(const char *path);
+
+/* A fresh folder /tmp/lumina-TAG-XXXXXX into dir (size bytes), for a suite's files; true
+ * on success. cli_remove_dir removes it with everything in it. */
+bool cli_make_dir(char *dir, size_t size, const char *tag);
+bool cli_remove_dir(const char *dir);
 
 /* How many entries of `dir` (other than . and ..) hold `part` in their name. */
 int cli_count_entries(const char *dir, const char *part);
