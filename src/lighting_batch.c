@@ -93,9 +93,21 @@ static LUM_ALWAYS_INLINE void normalize_lanes(int n, const float *restrict x,
     }
 }
 
+/* Whether any lane is marked: one vectorized pass, so that the common batch, with none,
+ * skips the lane-by-lane loops below. */
+static LUM_ALWAYS_INLINE bool any_slow_lane(int n, const int *slow)
+{
+    int any = 0;
+    for (int i = 0; i < n; i++)
+        any |= slow[i];
+    return any != 0;
+}
+
 static void fix_slow_lanes(int n, const int *slow, const float *x, const float *y, const float *z,
                            float *ox, float *oy, float *oz)
 {
+    if (!any_slow_lane(n, slow))
+        return;
     for (int i = 0; i < n; i++)
         if (slow[i]) {
             lum_vec3 u = lum_vec3_normalize(lum_vec3_make(x[i], y[i], z[i]));
@@ -146,15 +158,16 @@ static LUM_ALWAYS_INLINE void point_light_lanes(const lum_light_batch_light *b, 
         tz[i] = b->point.z - pz[i];
     }
     normalize_lanes(n, tx, ty, tz, s->lx, s->ly, s->lz, distance, slow);
-    for (int i = 0; i < n; i++)
-        if (slow[i]) {
-            lum_vec3 t = lum_vec3_make(tx[i], ty[i], tz[i]);
-            lum_vec3 u = lum_vec3_normalize(t);
-            distance[i] = lum_vec3_length(t);
-            s->lx[i] = u.x;
-            s->ly[i] = u.y;
-            s->lz[i] = u.z;
-        }
+    if (any_slow_lane(n, slow))
+        for (int i = 0; i < n; i++)
+            if (slow[i]) {
+                lum_vec3 t = lum_vec3_make(tx[i], ty[i], tz[i]);
+                lum_vec3 u = lum_vec3_normalize(t);
+                distance[i] = lum_vec3_length(t);
+                s->lx[i] = u.x;
+                s->ly[i] = u.y;
+                s->lz[i] = u.z;
+            }
     if (b->constant_attenuation) {
         for (int i = 0; i < n; i++)
             s->weight[i] = b->attenuation;
