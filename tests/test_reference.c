@@ -358,6 +358,16 @@ static void sphere_scene(char *out, size_t size, int parallels, const char *extr
              extra, parallels, 2 * parallels);
 }
 
+/* The reference of a sphere of `parallels` stacks, analytic (exact) and as its mesh. */
+static void render_sphere_exact_and_mesh(int parallels, lum_framebuffer *exact,
+                                         lum_framebuffer *mesh)
+{
+    char text[4096];
+    sphere_scene(text, sizeof text, parallels, "");
+    render_reference(text, 1, true, exact);
+    render_reference(text, 1, false, mesh);
+}
+
 /* Whether (x, y) and its 8 neighbours are covered in both images: away from the silhouette. */
 static bool interior_in_both(const lum_framebuffer *a, const lum_framebuffer *b, int x, int y)
 {
@@ -377,11 +387,8 @@ static bool interior_in_both(const lum_framebuffer *a, const lum_framebuffer *b,
 static void test_fine_mesh_approaches_analytic(void **state)
 {
     (void)state;
-    char text[4096];
-    sphere_scene(text, sizeof text, 256, "");
     lum_framebuffer exact, mesh;
-    render_reference(text, 1, true, &exact);
-    render_reference(text, 1, false, &mesh);
+    render_sphere_exact_and_mesh(256, &exact, &mesh);
     int worst = 0, coverage_mismatch = 0;
     for (int y = 0; y < 96; y++)
         for (int x = 0; x < 96; x++) {
@@ -463,11 +470,8 @@ static void test_gouraud_error_above_phong_on_coarse_sphere(void **state)
 static void test_coarse_mesh_differs_at_silhouette(void **state)
 {
     (void)state;
-    char text[4096];
-    sphere_scene(text, sizeof text, 8, "");
     lum_framebuffer exact, mesh;
-    render_reference(text, 1, true, &exact);
-    render_reference(text, 1, false, &mesh);
+    render_sphere_exact_and_mesh(8, &exact, &mesh);
     int analytic_only = 0, mesh_only = 0;
     for (int y = 0; y < 96; y++)
         for (int x = 0; x < 96; x++) {
