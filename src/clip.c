@@ -42,8 +42,8 @@ static double plane_distance(int plane, const lum_clip_planes *cp, lum_vec4 v)
 {
     double x = v.x, y = v.y, z = v.z, w = v.w;
     switch (plane) {
-    case PLANE_NEAR: return z;
-    case PLANE_FAR: return w - z;
+    case PLANE_NEAR: return w - z; /* reversed-Z: depth z/w = 1 at the near plane */
+    case PLANE_FAR: return z;      /* and 0 at the far one */
     case PLANE_W: return w - LUM_CLIP_W_MIN;
     case PLANE_POS_X: return cp->guard_x * w - x;
     case PLANE_NEG_X: return cp->guard_x * w + x;

@@ -48,6 +48,6 @@ void lum_framebuffer_clear(lum_framebuffer *fb, lum_vec4 color)
                     lum_quantize_channel(color.z), lum_quantize_channel(color.w)};
     for (size_t i = 0; i < pixels; i++) {
         memcpy(&fb->rgba[i * 4], q, 4);
-        fb->depth[i] = 1.0f;
+        fb->depth[i] = LUM_DEPTH_CLEAR;
     }
 }

@@ -105,12 +105,16 @@ static lum_vec4 triangle_color(uint32_t id)
 
 /* Draw the recorded edges over fb where they are not hidden: a point of an edge at screen
  * depth z (linear along the edge, as depth is linear in screen space) shows if it is no
- * further than the surface stored there, give or take a small tolerance. The edge pixels
- * are marked first and coloured after, dark over bright pixels and light over dark ones,
- * so an edge shared by two triangles is not drawn twice. */
+ * further than the surface stored there, give or take a tolerance t relative to the depth:
+ * with reversed-Z's z = near / distance under an infinite far plane, z >= z_s (1 - t)
+ * means distance <= distance_s / (1 - t), about t of the distance behind the surface at any
+ * distance. (The edge is sampled off the pixel centres, where the surface's depth differs
+ * by up to half a pixel of its slope, hence the tolerance.) The edge pixels are marked
+ * first and coloured after, dark over bright pixels and light over dark ones, so an edge
+ * shared by two triangles is not drawn twice. */
 static bool draw_wireframe(lum_framebuffer *fb, const observer *o)
 {
-    const float tolerance = 1e-3f;
+    const float tolerance = 4e-3f;
     uint8_t *mark = calloc((size_t)fb->width * fb->height, 1);
     if (!mark)
         return false;
@@ -126,7 +130,7 @@ static bool draw_wireframe(lum_framebuffer *fb, const observer *o)
                 continue;
             float z = (float)(e[2] + t * (e[5] - e[2]));
             size_t i = (size_t)y * fb->width + x;
-            if (z <= fb->depth[i] + tolerance)
+            if (z >= fb->depth[i] * (1.0f - tolerance))
                 mark[i] = 1;
         }
     }
@@ -200,11 +204,12 @@ bool lum_aov_render(const lum_scene *scene, lum_aov aov, int light, uint8_t **rg
     if (ok && o.out_of_memory)
         ok = lum_fail_oom(err, NULL);
     if (ok && aov == LUM_AOV_DEPTH) {
-        /* z/w in [0, 1] to 16 bits: round(z * 65535) */
+        /* reversed-Z depth in [0, 1] to 16 bits, black at the near plane and white at the
+         * far one and for the background: round((1 - z) 65535) */
         if (!(*gray16 = malloc(pixels * sizeof **gray16)))
             ok = lum_fail_oom(err, NULL);
         for (size_t i = 0; ok && i < pixels; i++)
-            (*gray16)[i] = (uint16_t)(fb.depth[i] * 65535.0f + 0.5f);
+            (*gray16)[i] = (uint16_t)((1.0f - fb.depth[i]) * 65535.0f + 0.5f);
     } else if (ok) {
         for (size_t i = 0; aov == LUM_AOV_OVERDRAW && i < pixels; i++)
             lum_framebuffer_store(&fb, (int)(i % fb.width), (int)(i / fb.width),

@@ -136,19 +136,20 @@ lum_mat4 lum_mat4_look_at(lum_vec3 eye, lum_vec3 target, lum_vec3 up)
 lum_mat4 lum_mat4_perspective(float fovy_deg, float aspect, float near, float far)
 {
     /* x_c = (f / aspect) x_e, y_c = f y_e, w_c = -z_e with f = cot(fovy / 2);
-     * z_c = A z_e + B with z_c = 0 at z_e = -near and z_c = w_c at z_e = -far:
-     *   A = far / (near - far), B = near far / (near - far);
-     * as far -> infinity: A = -1, B = -near. */
+     * reversed-Z: z_c = A z_e + B with z_c = w_c at z_e = -near (depth 1) and z_c = 0 at
+     * z_e = -far (depth 0):
+     *   A = near / (far - near), B = near far / (far - near);
+     * as far -> infinity: A = 0, B = near, so depth = z_c / w_c = near / distance. */
     float f = 1.0f / tanf(0.5f * fovy_deg * DEG_TO_RAD);
     lum_mat4 r = {{0}};
     r.m[0] = f / aspect;
     r.m[5] = f;
     if (isinf(far)) {
-        r.m[10] = -1.0f;
-        r.m[14] = -near;
+        r.m[10] = 0.0f;
+        r.m[14] = near;
     } else {
-        r.m[10] = far / (near - far);
-        r.m[14] = near * far / (near - far);
+        r.m[10] = near / (far - near);
+        r.m[14] = near * far / (far - near);
     }
     r.m[11] = -1.0f;
     return r;
@@ -156,15 +157,15 @@ lum_mat4 lum_mat4_perspective(float fovy_deg, float aspect, float near, float fa
 
 lum_mat4 lum_mat4_ortho(float left, float right, float bottom, float top, float near, float far)
 {
-    /* glOrtho for x and y; z_c = -(z_e + near) / (far - near), so z = 0 at the near plane
-     * and 1 at the far one. */
+    /* glOrtho for x and y; reversed-Z: z_c = (z_e + far) / (far - near), so z = 1 at the
+     * near plane (z_e = -near) and 0 at the far one. */
     lum_mat4 r = lum_mat4_identity();
     r.m[0] = 2.0f / (right - left);
     r.m[5] = 2.0f / (top - bottom);
-    r.m[10] = -1.0f / (far - near);
+    r.m[10] = 1.0f / (far - near);
     r.m[12] = -(right + left) / (right - left);
     r.m[13] = -(top + bottom) / (top - bottom);
-    r.m[14] = -near / (far - near);
+    r.m[14] = far / (far - near);
     return r;
 }
 

@@ -194,8 +194,10 @@ static void print_probe(FILE *out, const probe *p, const lum_scene *scene,
             p->lambda[1], p->lambda[2]);
     fprintf(out, "  perspective-correct mu_k = lambda_k/w_k / sum = (%.6f, %.6f, %.6f)\n", p->mu[0],
             p->mu[1], p->mu[2]);
-    fprintf(out, "  depth z = sum lambda_k z_k = %.6f (stored %.6f)\n", p->depth,
-            fb->depth[(size_t)p->y * fb->width + p->x]);
+    fprintf(out,
+            "  depth z = sum lambda_k z_k = %.7g (reversed-Z: 1 at the near plane, nearer is "
+            "larger; stored %.7g)\n",
+            p->depth, fb->depth[(size_t)p->y * fb->width + p->x]);
 
     const lum_lighting_uniforms *u = &p->uniforms;
     lum_vec3 color;

@@ -5,21 +5,22 @@
  * so its extremes over the block are at corners. A block outside one edge is rejected, a
  * block inside all three is accepted whole, the rest are tested pixel by pixel with the
  * edge functions stepped exactly in integers. The float path tests every pixel directly.
- * Covered pixels are depth-tested (LESS), and the survivors of a block form one batch for
- * the fragment shader.
+ * Covered pixels are depth-tested (GREATER: reversed-Z), and the survivors of a block form
+ * one batch for the fragment shader.
  */
 #include "lumina/raster.h"
 
+#include <float.h>
 #include <stdlib.h>
 #include <string.h>
 
 #define BLOCK 8
 
-/* The largest depth a fragment stores: the float just below 1, the cleared value. Geometry
- * on the far plane, or too distant for a float z/w to tell from it under an infinite far
- * plane (1 - near/d rounds to 1 beyond about 1e7 near), still passes LESS against a clear
- * background instead of vanishing. */
-#define DEPTH_MAX 0x1.fffffep-1f
+/* The smallest depth a fragment stores: the smallest normal float, above the cleared 0, so
+ * that geometry on a finite far plane (depth 0) still passes GREATER against the background
+ * instead of vanishing. Under an infinite far plane near / distance reaches it only beyond
+ * 1e38 times the near distance. */
+#define DEPTH_MIN FLT_MIN
 
 /* Bit (j * 8 + i) of a block mask is pixel (bx + i, by + j). */
 typedef uint64_t block_mask;
@@ -336,9 +337,9 @@ static block_mask depth_test_block(lum_framebuffer *fb, const lum_setup_triangle
         pixel_weights(t, &be, bx, by, bit, l);
         /* Depth is linear in screen space: z = sum lambda_k z_k (GL 2.1 section 3.5.1). */
         float z = lum_depth_sum(l[0] * z0, l[1] * z1, l[2] * z2);
-        z = z < 0.0f ? 0.0f : z < DEPTH_MAX ? z : DEPTH_MAX;
+        z = z > DEPTH_MIN ? (z < 1.0f ? z : 1.0f) : DEPTH_MIN;
         float *stored = &fb->depth[(size_t)y * fb->width + x];
-        if (depth.depth_test && !(z < *stored))
+        if (depth.depth_test && !(z > *stored))
             continue;
         if (depth.depth_write)
             *stored = z;

@@ -266,9 +266,10 @@ static void free_object(ref_object *r)
 /* ---- screen boxes and bins ---- */
 
 /* The pixels a convex hull of clip-space points can cover, false if none. Where all points
- * are outside one plane of the view volume (-w <= x, y <= w, 0 <= z <= w) no point of the
- * hull is visible. Where a point has w <= 0 (at or behind the eye) its projection does not
- * bound the hull's: the whole viewport, which is slow but still exact. */
+ * are outside one plane of the view volume (-w <= x, y <= w, 0 <= z <= w: reversed-Z, with
+ * the near plane at z = w and the far one at z = 0, only if finite) no point of the hull is
+ * visible. Where a point has w <= 0 (at or behind the eye) its projection does not bound
+ * the hull's: the whole viewport, which is slow but still exact. */
 static bool clip_points_box(const dvec4 *p, int n, int width, int height, bool finite_far,
                             pixel_box *box)
 {
@@ -280,8 +281,8 @@ static bool clip_points_box(const dvec4 *p, int n, int width, int height, bool f
         outside[1] += p[k].x > p[k].w;
         outside[2] += p[k].y < -p[k].w;
         outside[3] += p[k].y > p[k].w;
-        outside[4] += p[k].z < 0.0;
-        outside[5] += finite_far && p[k].z > p[k].w;
+        outside[4] += p[k].z > p[k].w;
+        outside[5] += finite_far && p[k].z < 0.0;
         /* 1e12 w bounds the quotients far beyond any viewport, so they cannot overflow */
         if (!(p[k].w > 0.0) || !(fabs(p[k].x) <= 1e12 * p[k].w) ||
             !(fabs(p[k].y) <= 1e12 * p[k].w)) {
@@ -390,7 +391,8 @@ static bool bin_primitives(reference_frame *f, lum_error *err)
 
 /* The nearest surface found so far at one sample. */
 typedef struct {
-    double depth; /* window z/w; INFINITY while nothing covers the sample */
+    double depth; /* window z/w (reversed-Z: larger is nearer); -INFINITY while nothing
+                   * covers the sample */
     int object, triangle;
     double weights[3];       /* triangle: the perspective-correct barycentric weights */
     lum_dvec3 point, normal; /* analytic: object-space point and outward normal */
@@ -430,8 +432,8 @@ static bool setup_triangle(const ref_object *r, int t, lum_cull cull, triangle_s
     return true;
 }
 
-/* Whether the triangle covers the sample within [near, far], and there its depth and
- * weights. */
+/* Whether the triangle covers the sample within [near, far] (reversed-Z: depth <= 1, and
+ * >= 0 for a finite far plane), and there its depth and weights. */
 static bool triangle_sample(const triangle_setup *ts, double x, double y, bool finite_far,
                             double *depth, double weights[3])
 {
@@ -453,7 +455,7 @@ static bool triangle_sample(const triangle_setup *ts, double x, double y, bool f
     if (!(w > 0.0))
         return false;
     *depth = z / w;
-    return *depth >= 0.0 && (!finite_far || *depth <= 1.0);
+    return *depth <= 1.0 && (!finite_far || *depth >= 0.0);
 }
 
 /* The facing of an analytic surface at object point p with outward normal n: the winding
@@ -471,11 +473,11 @@ static bool analytic_front_facing(const ref_object *r, lum_dvec3 p, lum_dvec3 n)
     return lum_dvec3_dot(q[0], lum_dvec3_cross(q[1], q[2])) > 0.0;
 }
 
-/* The sample's ray in object space: from the near plane (window depth 0) through depth 0.5
+/* The sample's ray in object space: from the near plane (window depth 1) through depth 0.5
  * (finite even with an infinite far plane), by the inverse object-to-clip matrix. */
 static bool sample_ray(const ref_object *r, double x, double y, lum_dvec3 *o, lum_dvec3 *d)
 {
-    dvec4 a = dmat4_apply(&r->clip_inverse, (dvec4){x, y, 0.0, 1.0});
+    dvec4 a = dmat4_apply(&r->clip_inverse, (dvec4){x, y, 1.0, 1.0});
     dvec4 b = dmat4_apply(&r->clip_inverse, (dvec4){x, y, 0.5, 1.0});
     if (!(fabs(a.w) > 1e-300) || !(fabs(b.w) > 1e-300))
         return false;
@@ -507,7 +509,7 @@ static void analytic_sample(const reference_frame *f, int object, double x, doub
         if (!(c.w > 0.0))
             continue;
         double depth = c.z / c.w;
-        if (!(depth >= 0.0) || (f->finite_far && depth > 1.0) || !(depth < hit->depth))
+        if (!(depth <= 1.0) || (f->finite_far && depth < 0.0) || !(depth > hit->depth))
             continue;
         if (cull != LUM_CULL_NONE) {
             bool front = analytic_front_facing(r, p, hits[k].normal);
@@ -541,7 +543,7 @@ static void rasterize_primitive(const reference_frame *f, const primitive *item,
                 continue;
             }
             double depth, weights[3];
-            if (triangle_sample(&ts, x, y, f->finite_far, &depth, weights) && depth < row[px].depth)
+            if (triangle_sample(&ts, x, y, f->finite_far, &depth, weights) && depth > row[px].depth)
                 row[px] = (sample_hit){.depth = depth,
                                        .object = item->object,
                                        .triangle = item->triangle,
@@ -642,7 +644,7 @@ static double clamp01(double v)
 typedef struct {
     sample_hit *hits; /* width * BAND_ROWS: the current sample of each pixel */
     double *sum;      /* width * BAND_ROWS * 4: clamped colours summed over the samples */
-    float *depth;     /* width * BAND_ROWS: the nearest sample's depth */
+    float *depth;     /* width * BAND_ROWS: the nearest sample's depth (the largest) */
 } band_buffers;
 
 static void render_band(const reference_frame *f, int band, band_buffers *buf)
@@ -654,22 +656,22 @@ static void render_band(const reference_frame *f, int band, band_buffers *buf)
     const lum_vec4 bg = f->scene->background;
     memset(buf->sum, 0, pixels * 4 * sizeof *buf->sum);
     for (size_t i = 0; i < pixels; i++)
-        buf->depth[i] = 1.0f;
+        buf->depth[i] = LUM_DEPTH_CLEAR;
     const band_bin *bin = &f->bands[band];
     for (int sy = 0; sy < n; sy++)
         for (int sx = 0; sx < n; sx++) {
             /* sample (sx, sy) of an n x n grid; n = 1: the pixel centre */
             double ox = (sx + 0.5) / n, oy = (sy + 0.5) / n;
             for (size_t i = 0; i < pixels; i++)
-                buf->hits[i].depth = INFINITY;
+                buf->hits[i].depth = -INFINITY;
             for (int k = 0; k < bin->count; k++)
                 rasterize_primitive(f, &bin->items[k], y0, rows, ox, oy, buf->hits);
             for (size_t i = 0; i < pixels; i++) {
                 const sample_hit *h = &buf->hits[i];
                 lum_vec4 c = bg;
-                if (h->depth < INFINITY) {
+                if (h->depth > -INFINITY) {
                     c = shade_sample(f, h);
-                    if ((float)h->depth < buf->depth[i])
+                    if ((float)h->depth > buf->depth[i])
                         buf->depth[i] = (float)h->depth;
                 }
                 double *s = &buf->sum[4 * i];

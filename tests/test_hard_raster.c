@@ -727,8 +727,9 @@ static void random_depth_triangle(hard_rng *r, hard_vertex v[3])
 }
 
 /* Drawing the same triangle twice computes the same depth bits at every pixel, so a second
- * pass with LEQUAL (or EQUAL) passes everywhere (GL 2.1 Appendix A, repeatability). lumina's
- * test is LESS; what is checked is the property LEQUAL needs: 200 seeded triangles, the
+ * pass with GEQUAL (or EQUAL) passes everywhere (GL 2.1 Appendix A, repeatability). lumina's
+ * test is GREATER (reversed-Z); what is checked is the property GEQUAL needs, as LEQUAL
+ * would for the standard depth: 200 seeded triangles, the
  * depth the second draw computes equals, bit for bit, the depth the first stored (both
  * paths). */
 static void test_same_triangle_twice_same_depth(void **state)
@@ -801,35 +802,61 @@ static void test_depth_independent_of_vertex_order(void **state)
  * the far one the same quad moved back by delta; both tilted 20 degrees about x so that
  * depth varies over the image, and larger than the 45-degree view at their depth. Each quad
  * is drawn alone; a pixel bleeds through when the far quad's depth does not lose to the near
- * one's (float z/w: not z_near < z_far; reversed-Z: not z_near > z_far). */
+ * one's (standard z/w: not z_near < z_far; reversed-Z: not z_near > z_far). */
 enum { SEP_SIZE = 32 };
 
 typedef enum {
+    DEPTH_UNORM16,
+    DEPTH_UNORM24,
     DEPTH_ZW_INFINITE,
     DEPTH_ZW_FAR_1E4,
     DEPTH_REVERSED_INFINITE,
+    DEPTH_REVERSED_FAR_1E4,
     DEPTH_FORMATS
 } depth_format;
 static const char *const depth_format_names[DEPTH_FORMATS] = {
-    "float z/w, far = inf", "float z/w, far = 1e4", "reversed-Z float, far = inf"};
+    "16-bit z/w, far = inf", "24-bit z/w, far = inf",       "float z/w, far = inf",
+    "float z/w, far = 1e4",  "reversed-Z float, far = inf", "reversed-Z float, far = 1e4"};
 
-/* The clip position of eye point p for the format: the renderer's own projection
- * (lum_mat4_perspective, multiplied in float as the vertex shaders do) for z/w. For
- * reversed-Z the same x, y and w, and z_clip = near / 2, so that z/w = (near / distance) / 2:
- * reversed-Z's near / distance (1 at the near plane, falling towards 0) halved. Halving is
- * exact in binary floating point at every step (the divide in setup, the rounding to float,
- * the screen-linear interpolation), so every comparison is the one a reversed-Z float buffer
- * makes, while the values stay below the renderer's largest stored depth (raster.c clamps
- * at the float just below 1, a detail of its clear-to-1 convention). The renderer clips
- * 0 <= z <= w, which holds for every distance >= near, and interpolates exactly as for the
- * standard depth; only the comparison flips (GREATER), and that is done here. */
+static bool is_reversed(depth_format f)
+{
+    return f == DEPTH_REVERSED_INFINITE || f == DEPTH_REVERSED_FAR_1E4;
+}
+
+static float format_far(depth_format f)
+{
+    return f == DEPTH_ZW_FAR_1E4 || f == DEPTH_REVERSED_FAR_1E4 ? 1e4f : INFINITY;
+}
+
+/* The clip position of eye point p for the format. Reversed-Z is lumina's own projection
+ * (lum_mat4_perspective, multiplied in float as the vertex shaders do). The standard z/w
+ * (0 at the near plane, 1 at the far one) is the projection lumina used before, the same
+ * x, y and w with
+ *   z_c = A z_e + B, A = far / (near - far), B = near far / (near - far)
+ *   (far = inf: A = -1, B = -near, so z/w = 1 - near / distance),
+ * in the same float arithmetic; the renderer clips 0 <= z <= w, which holds for it too, and
+ * interpolates its depth exactly as it does its own; only the comparison differs (LESS), and
+ * that is made here. The UNORM formats store the standard z/w rounded to N bits. */
 static lum_vec4 project(depth_format f, float near, lum_vec3 p)
 {
-    lum_mat4 m = lum_mat4_perspective(45, 1, near, f == DEPTH_ZW_FAR_1E4 ? 1e4f : INFINITY);
-    lum_vec4 c = lum_mat4_mul_vec4(&m, (lum_vec4){p.x, p.y, p.z, 1});
-    if (f == DEPTH_REVERSED_INFINITE)
-        c.z = 0.5f * near;
-    return c;
+    float far = format_far(f);
+    lum_mat4 m = lum_mat4_perspective(45, 1, near, far);
+    if (!is_reversed(f)) {
+        m.m[10] = isinf(far) ? -1.0f : far / (near - far);
+        m.m[14] = isinf(far) ? -near : near * far / (near - far);
+    }
+    return lum_mat4_mul_vec4(&m, (lum_vec4){p.x, p.y, p.z, 1});
+}
+
+/* The stored value a comparison sees: the float itself, or a UNORM format's
+ * round(z (2^N - 1)) (the conversion GL and D3D make, round to nearest). */
+static double stored_depth(depth_format f, float z)
+{
+    if (f == DEPTH_UNORM16 || f == DEPTH_UNORM24) {
+        double scale = f == DEPTH_UNORM16 ? 65535.0 : 16777215.0;
+        return nearbyint((double)z * scale);
+    }
+    return z;
 }
 
 static void draw_tilted_quad(hard_target *t, depth_format f, float near, double d, double delta)
@@ -845,8 +872,11 @@ static void draw_tilted_quad(hard_target *t, depth_format f, float near, double 
         lum_vec3 p = {(float)x, (float)y, (float)(-(d + delta) - y * slope)};
         v[k] = (hard_vertex){project(f, near, p), 0.0f};
     }
+    /* The standard z/w's near plane is z = 0, which lumina's clipper cuts as the far plane
+     * of reversed-Z: enabled for it whatever its far plane (its z/w stays below 1, so the
+     * z <= w plane, reversed-Z's near one, never cuts it). */
     hard_target_reset(t);
-    hard_draw(t, v, 2, LUM_RASTER_FIXED, 8, false, f == DEPTH_ZW_FAR_1E4);
+    hard_draw(t, v, 2, LUM_RASTER_FIXED, 8, false, !is_reversed(f) || !isinf(format_far(f)));
 }
 
 static int bleed_pixels(hard_target *a, hard_target *b, depth_format f, float near, double d,
@@ -858,14 +888,14 @@ static int bleed_pixels(hard_target *a, hard_target *b, depth_format f, float ne
     for (int i = 0; i < SEP_SIZE * SEP_SIZE; i++) {
         if (!a->count[i] || !b->count[i])
             continue;
-        bool resolved =
-            f == DEPTH_REVERSED_INFINITE ? a->depth[i] > b->depth[i] : a->depth[i] < b->depth[i];
-        bleed += !resolved;
+        double za = stored_depth(f, a->depth[i]), zb = stored_depth(f, b->depth[i]);
+        bleed += !(is_reversed(f) ? za > zb : za < zb);
     }
     return bleed;
 }
 
-/* The smallest delta of the scan d 2^(k/2 - 30), k = 0 .. 60, from which on no pixel bleeds. */
+/* The smallest delta of the scan d 2^(k/2 - 30), k = 0 .. 60, from which on no pixel bleeds;
+ * NaN if even delta = d bleeds. */
 static double smallest_separation(hard_target *a, hard_target *b, depth_format f, float near,
                                   double d)
 {
@@ -879,6 +909,12 @@ static double smallest_separation(hard_target *a, hard_target *b, depth_format f
     return smallest;
 }
 
+/* The table of docs/accuracy.md ("Depth precision"), and the property that made lumina's
+ * format reversed-Z: it resolves every case at least as finely as the standard float z/w
+ * (but right at the near plane, where both are far below anything visible), and within
+ * 4e-7 of the distance whatever the near plane: a few times 2^-24, the float's relative
+ * precision, for the rounding of the projection, the divide and the interpolation, and the
+ * scan's step of 2^(1/2). */
 static void test_depth_separation_table(void **state)
 {
     (void)state;
@@ -887,20 +923,35 @@ static void test_depth_separation_table(void **state)
     hard_target a, b;
     hard_target_init(&a, SEP_SIZE, SEP_SIZE);
     hard_target_init(&b, SEP_SIZE, SEP_SIZE);
-    print_message("depth: smallest separation with no bleed-through (%dx%d, scan step 2^(1/2))\n",
+    print_message("depth: smallest separation with no bleed-through (%dx%d, scan step 2^(1/2); "
+                  "'> d': even the distance itself bleeds)\n",
                   SEP_SIZE, SEP_SIZE);
-    print_message("| near | distance | %s | %s | %s |\n", depth_format_names[0],
-                  depth_format_names[1], depth_format_names[2]);
+    print_message("| near | distance |");
+    for (int f = 0; f < DEPTH_FORMATS; f++)
+        print_message(" %s |", depth_format_names[f]);
+    print_message("\n");
     for (size_t n = 0; n < ARRAY_LEN(nears); n++)
         for (size_t di = 0; di < ARRAY_LEN(distances); di++) {
+            double d = distances[di];
+            print_message("| %g | %g |", (double)nears[n], d);
             double sep[DEPTH_FORMATS];
             for (int f = 0; f < DEPTH_FORMATS; f++) {
-                sep[f] = smallest_separation(&a, &b, (depth_format)f, nears[n], distances[di]);
-                /* a quarter of the distance always resolves */
-                assert_false(isnan(sep[f]));
+                sep[f] = smallest_separation(&a, &b, (depth_format)f, nears[n], d);
+                if (isnan(sep[f]))
+                    print_message(" > d |");
+                else
+                    print_message(" %.3g |", sep[f]);
             }
-            print_message("| %g | %g | %.3g | %.3g | %.3g |\n", (double)nears[n], distances[di],
-                          sep[0], sep[1], sep[2]);
+            print_message("\n");
+            for (int f = DEPTH_ZW_INFINITE; f < DEPTH_FORMATS; f++)
+                assert_false(isnan(sep[f])); /* a float format always resolves delta = d */
+            /* At d = near the quads cross the near plane, and the depth the snapping of the
+             * clipped vertices to 1/256 pixel moves (the slope there times 1/512 pixel)
+             * decides, in both formats alike. */
+            if (d > nears[n]) {
+                assert_true(sep[DEPTH_REVERSED_INFINITE] <= 4e-7 * d);
+                assert_true(sep[DEPTH_REVERSED_INFINITE] <= sep[DEPTH_ZW_INFINITE]);
+            }
         }
     hard_target_free(&a);
     hard_target_free(&b);

@@ -117,9 +117,9 @@ static void test_overdraw_counts_a_known_overlap(void **state)
 }
 
 /* Depth: the plane z = 0 seen from z = 5 with near 1 and far 10 (orthographic) is at
- * z/w = (5 - 1) / (10 - 1) = 0.4444..., stored as round(0.4444 * 65535) = 29127 (exact);
- * the background is at the far plane: 65535. Triangles: the plane's 2 triangles fill the
- * view, so exactly 2 colours appear. */
+ * reversed-Z z/w = (10 - 5) / (10 - 1) = 0.5556, shown as 1 - z = 0.4444..., stored as
+ * round(0.4444 * 65535) = 29127 (exact); the background is at the far plane: 65535.
+ * Triangles: the plane's 2 triangles fill the view, so exactly 2 colours appear. */
 static void test_depth_and_triangle_aovs(void **state)
 {
     (void)state;
@@ -160,6 +160,42 @@ static void test_depth_and_triangle_aovs(void **state)
 /* The stage counters of a known frame: a plane of 2 triangles filling a 16x16 view and a
  * sphere wholly behind the camera: 4 + 545 vertices shaded, 2 + 1024 triangles in, 1024
  * outside, 2 rasterized, 256 fragments covered and shaded (exact). */
+/* The wireframe hides the edges behind a surface at any distance: a sphere 50 units away
+ * (near plane 0.1) drawn without culling shows the same edges as with its back faces culled,
+ * but for a thin ring at the silhouette where back edges lie within the tolerance (0.4 % of
+ * the distance: 0.2 units) behind the front surface. (A tolerance of 1e-3 in depth, as
+ * lumina had before reversed-Z, is 25 units there: every back edge showed through.) */
+static void test_wireframe_hides_back_edges_far_away(void **state)
+{
+    (void)state;
+    const char *head = "size 96 96\nbackground 0.5 0.5 0.5\n"
+                       "camera {\n  eye 0 0 50\n  perspective 2.6 0.1 100\n}\n";
+    const char *sphere = "object sphere {\n  parallels 12\n  meridians 24\n}\n";
+    char text[512];
+    lum_scene scene;
+    snprintf(text, sizeof text, "%scull back\n%s", head, sphere);
+    parse(text, &scene);
+    uint8_t *front = aov(&scene, LUM_AOV_WIREFRAME);
+    lum_scene_free(&scene);
+    snprintf(text, sizeof text, "%scull none\n%s", head, sphere);
+    parse(text, &scene);
+    uint8_t *all = aov(&scene, LUM_AOV_WIREFRAME);
+    lum_scene_free(&scene);
+    int edge_pixels = 0, differ = 0;
+    for (int i = 0; i < 96 * 96; i++) {
+        /* edges are drawn black over bright pixels and white over dark ones */
+        bool edge = front[4 * i] == 0 || front[4 * i] == 255;
+        edge_pixels += edge && front[4 * i + 1] == front[4 * i] && front[4 * i + 2] == front[4 * i];
+        differ += memcmp(&front[4 * i], &all[4 * i], 3) != 0;
+    }
+    print_message("wireframe: %d edge pixels with back faces culled, %d differ without\n",
+                  edge_pixels, differ);
+    assert_true(edge_pixels > 500);
+    assert_true(differ * 50 < edge_pixels);
+    free(front);
+    free(all);
+}
+
 static void test_stats_count_each_stage(void **state)
 {
     (void)state;
@@ -253,6 +289,7 @@ int main(void)
         cmocka_unit_test(test_term_aovs_add_up_to_the_image),
         cmocka_unit_test(test_overdraw_counts_a_known_overlap),
         cmocka_unit_test(test_depth_and_triangle_aovs),
+        cmocka_unit_test(test_wireframe_hides_back_edges_far_away),
         cmocka_unit_test(test_stats_count_each_stage),
         cmocka_unit_test(test_probe_reports_one_pixel),
     };

@@ -212,8 +212,9 @@ static void test_float_path_matches_reference_away_from_edges(void **state)
                   near_edge_disagreements);
 }
 
-/* Depth LESS: of two overlapping triangles the nearer wins whatever the drawing order. */
-static void test_depth_test_less(void **state)
+/* Depth GREATER (reversed-Z): of two overlapping triangles the nearer, the one with the
+ * larger depth, wins whatever the drawing order. */
+static void test_depth_test_greater(void **state)
 {
     (void)state;
     for (int order = 0; order < 2; order++) {
@@ -221,7 +222,7 @@ static void test_depth_test_less(void **state)
         target_init(&t, 16, 16);
         t.u.last_varying = calloc(16 * 16, sizeof(float));
         lum_vertex_in v[6];
-        float zs[2] = {0.25f, 0.75f}, ids[2] = {1.0f, 2.0f};
+        float zs[2] = {0.75f, 0.25f}, ids[2] = {1.0f, 2.0f};
         for (int k = 0; k < 2; k++) {
             int tri = order ? 1 - k : k;
             v[3 * k] = window_vertex(0, 0, zs[tri], 1, ids[tri], 16, 16);
@@ -242,8 +243,8 @@ static void test_depth_test_less(void **state)
         };
         lum_stats stats = {0};
         assert_true(lum_draw(&t.fb, &call, &stats, NULL));
-        assert_float_equal(t.u.last_varying[2 * 16 + 2], 1.0f, 0.0f); /* the z = 0.25 one */
-        assert_float_equal(t.fb.depth[2 * 16 + 2], 0.25f, 1e-6f);
+        assert_float_equal(t.u.last_varying[2 * 16 + 2], 1.0f, 0.0f); /* the z = 0.75 one */
+        assert_float_equal(t.fb.depth[2 * 16 + 2], 0.75f, 1e-6f);
         target_free(&t);
     }
 }
@@ -373,7 +374,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_snap_ties_to_even),
         cmocka_unit_test(test_float_path_matches_reference_away_from_edges),
-        cmocka_unit_test(test_depth_test_less),
+        cmocka_unit_test(test_depth_test_greater),
         cmocka_unit_test(test_near_plane_clipping),
         cmocka_unit_test(test_cull_modes),
     };

@@ -42,7 +42,7 @@ static const uint8_t *pixel(const lum_framebuffer *fb, int x, int y)
 
 static bool covered(const lum_framebuffer *fb, int x, int y)
 {
-    return fb->depth[(size_t)y * fb->width + x] < 1.0f;
+    return fb->depth[(size_t)y * fb->width + x] > LUM_DEPTH_CLEAR; /* reversed-Z: cleared to 0 */
 }
 
 static int channel_difference(const lum_framebuffer *a, const lum_framebuffer *b, int x, int y)
@@ -245,7 +245,8 @@ static void test_sphere_terminator(void **state)
     lum_framebuffer_free(&fb);
 }
 
-/* Outside the disc the background 0.1 0.2 0.3 -> 25.5, 51, 76.5 -> 26, 51, 77, with depth 1. */
+/* Outside the disc the background 0.1 0.2 0.3 -> 25.5, 51, 76.5 -> 26, 51, 77, with the
+ * cleared depth 0 (reversed-Z). */
 static void test_sphere_background(void **state)
 {
     (void)state;
@@ -255,7 +256,7 @@ static void test_sphere_background(void **state)
     const int corners[4][2] = {{0, 0}, {100, 0}, {0, 100}, {100, 100}};
     for (int k = 0; k < 4; k++) {
         assert_pixel_near(&fb, corners[k][0], corners[k][1], want, 0);
-        assert_true(fb.depth[corners[k][1] * HAND_SIZE + corners[k][0]] == 1.0f);
+        assert_true(fb.depth[corners[k][1] * HAND_SIZE + corners[k][0]] == LUM_DEPTH_CLEAR);
     }
     lum_framebuffer_free(&fb);
 }
@@ -532,11 +533,11 @@ static void test_cull_matches_mesh(void **state)
                 worst = d > worst ? d : worst;
             }
     assert_in_range(worst, 0, 2);
-    /* the far side is deeper than the near side's depth at the centre */
+    /* the far side is deeper than the near side at the centre: a smaller reversed-Z depth */
     render_reference(back, 1, true, &a);
     render_reference(none, 1, true, &b);
     assert_memory_equal(a.rgba, b.rgba, (size_t)96 * 96 * 4);
-    assert_true(exact.depth[48 * 96 + 48] > b.depth[48 * 96 + 48]);
+    assert_true(exact.depth[48 * 96 + 48] < b.depth[48 * 96 + 48]);
     lum_framebuffer_free(&exact);
     lum_framebuffer_free(&mesh);
     lum_framebuffer_free(&a);

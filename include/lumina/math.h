@@ -5,7 +5,9 @@
  *   - matrices are column-major (m[col * 4 + row]) and multiply column vectors: p' = M p;
  *   - angles in the public API are in degrees, as glRotate and gluPerspective take them;
  *   - projections map eye depth to clip z in [0, w] (D3D / glClipControl ZERO_TO_ONE), so
- *     depth z/w lands in [0, 1] with no "* 0.5 + 0.5" step that would waste float precision.
+ *     depth z/w lands in [0, 1] with no "* 0.5 + 0.5" step that would waste float precision,
+ *     and reversed (reversed-Z): 1 at the near plane, falling towards 0 with distance, where a
+ *     float's relative precision holds at every distance (docs/accuracy.md, "Depth precision").
  */
 #ifndef LUMINA_MATH_H
 #define LUMINA_MATH_H
@@ -149,10 +151,11 @@ lum_mat4 lum_mat4_scale(lum_vec3 s);
 lum_mat4 lum_mat4_rotate(float angle_deg, lum_vec3 axis);
 /* gluLookAt. The caller guarantees eye != target and up not parallel to the view. */
 lum_mat4 lum_mat4_look_at(lum_vec3 eye, lum_vec3 target, lum_vec3 up);
-/* gluPerspective with clip z in [0, w]; far = INFINITY gives the infinite far plane
- * (z_clip = -z_eye - near, w_clip = -z_eye: depth = 1 - near / distance). */
+/* gluPerspective with reversed clip z in [0, w] (w at the near plane, 0 at the far one);
+ * far = INFINITY gives the infinite far plane (z_clip = near, w_clip = -z_eye: depth =
+ * near / distance). */
 lum_mat4 lum_mat4_perspective(float fovy_deg, float aspect, float near, float far);
-/* glOrtho with clip z in [0, w]. */
+/* glOrtho with reversed clip z in [0, 1]: 1 at the near plane, 0 at the far one. */
 lum_mat4 lum_mat4_ortho(float left, float right, float bottom, float top, float near, float far);
 
 /* The normal matrix: the inverse transpose of m's upper 3x3, so normals stay

@@ -15,8 +15,11 @@
  *     to the triangle if the edge is a top edge (horizontal, above the interior) or a left
  *     edge, so triangles sharing an edge cover each pixel exactly once;
  *   - front faces are counter-clockwise as seen on screen (OpenGL's GL_CCW, y up);
- *   - depth is z/w in [0, 1] (0 at the near plane), a float per pixel, test LESS,
- *     interpolated linearly in screen space; varyings perspective-correctly.
+ *   - depth is reversed-Z: z/w in [0, 1], 1 at the near plane and falling towards 0 with
+ *     distance (near / distance under an infinite far plane), a float per pixel, cleared to
+ *     0, test GREATER (the nearer surface has the larger depth), interpolated linearly in
+ *     screen space; varyings perspective-correctly. Why reversed: docs/accuracy.md, "Depth
+ *     precision" (the smallest separation that does not z-fight, measured both ways).
  */
 #ifndef LUMINA_RASTER_H
 #define LUMINA_RASTER_H
@@ -42,13 +45,16 @@
 typedef struct {
     int width, height;
     uint8_t *rgba; /* width * height * 4, row 0 at the top */
-    float *depth;  /* width * height, z/w in [0, 1] */
+    float *depth;  /* width * height, z/w in [0, 1], 1 nearest (reversed-Z) */
 } lum_framebuffer;
 
 /* framebuffer.c */
 bool lum_framebuffer_init(lum_framebuffer *fb, int width, int height, lum_error *err);
 void lum_framebuffer_free(lum_framebuffer *fb);
-/* Fill colour (clamped and quantized like any fragment) and depth 1 (the far plane). */
+/* The cleared depth: 0, the far plane's (or infinitely far under an infinite far plane). */
+#define LUM_DEPTH_CLEAR 0.0f
+
+/* Fill colour (clamped and quantized like any fragment) and depth LUM_DEPTH_CLEAR. */
 void lum_framebuffer_clear(lum_framebuffer *fb, lum_vec4 color);
 /* round(clamp(c, 0, 1) * 255): NaN becomes 0, so no NaN ever reaches a pixel. Inline: the
  * raster loop calls it four times per fragment. */
@@ -87,14 +93,14 @@ void lum_shade_vertices(const lum_program *p, const lum_vertex_in *in, int count
 #define LUM_CLIP_MAX_VERTICES 12
 
 typedef struct {
-    bool far_plane;         /* clip 0 <= z <= w (finite far), or only 0 <= z */
+    bool far_plane;         /* clip 0 <= z <= w (finite far), or only z <= w */
     float guard_x, guard_y; /* |x| <= guard_x * w, |y| <= guard_y * w keeps the guard band */
 } lum_clip_planes;
 
 /* The clip planes for a viewport of width x height pixels. */
 lum_clip_planes lum_clip_planes_for_viewport(int width, int height, bool finite_far);
 
-/* Clip the triangle against z >= 0 (near), z <= w (far, if enabled), the guard band and
+/* Clip the triangle against z <= w (near), z >= 0 (far, if enabled), the guard band and
  * w > 0. Writes the convex polygon (in the triangle's winding) to out and returns its vertex
  * count, 0 if nothing is left; *clipped tells whether any plane cut the triangle. Vertices
  * inside all planes are copied bit-exactly; a new vertex on edge AB is computed from one
@@ -160,7 +166,7 @@ bool lum_setup_covers(const lum_setup_triangle *t, int px, int py);
 
 /* ---- raster stage ---- */
 typedef struct {
-    bool depth_test; /* LESS; false: every covered fragment passes */
+    bool depth_test; /* GREATER (reversed-Z); false: every covered fragment passes */
     bool depth_write;
 } lum_depth_state;
 

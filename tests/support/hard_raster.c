@@ -80,7 +80,7 @@ void hard_target_reset(hard_target *t)
     memset(t->count, 0, n * sizeof *t->count);
     memset(t->varying, 0, n * sizeof *t->varying);
     for (size_t i = 0; i < n; i++)
-        t->depth[i] = 1.0f;
+        t->depth[i] = LUM_DEPTH_CLEAR;
 }
 
 void hard_target_free(hard_target *t)

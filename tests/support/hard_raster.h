@@ -31,7 +31,7 @@ typedef struct {
 } hard_target;
 
 void hard_target_init(hard_target *t, int width, int height);
-void hard_target_reset(hard_target *t); /* counts 0, colour black, depth 1 */
+void hard_target_reset(hard_target *t); /* counts 0, colour black, depth cleared (0) */
 void hard_target_free(hard_target *t);
 int hard_target_count_value(const hard_target *t, int value);
 
@@ -46,7 +46,7 @@ typedef struct {
 lum_vec4 hard_window_to_clip(double wx, double wy, float z, float w, int width, int height);
 
 /* Draw triangles (3 vertices each, listed in order) through lum_draw with the counting
- * program. depth: LESS test and write, else neither. Returns the draw's stats. */
+ * program. depth: GREATER test (reversed-Z) and write, else neither. Returns the draw's stats. */
 lum_stats hard_draw(hard_target *t, const hard_vertex *v, int triangle_count, lum_raster_mode mode,
                     int subpixel_bits, bool depth, bool finite_far);
 /* Triangles given as window-space vertex triples (pixels), w = 1, z = 0.5. */

@@ -97,7 +97,7 @@ bool glref_context_open(glref_context *c, int width, int height)
     glBindRenderbuffer(GL_RENDERBUFFER, c->color);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, c->color);
-    /* Float depth as lumina's (z/w in [0, 1], stored as float). */
+    /* Float depth as lumina's (reversed-Z z/w in [0, 1], stored as float). */
     glGenRenderbuffers(1, &c->depth);
     glBindRenderbuffer(GL_RENDERBUFFER, c->depth);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, width, height);

@@ -314,10 +314,11 @@ bool glref_lighting_setup(glref_lighting *g, const lum_scene *scene, const lum_m
 {
     *g = (glref_lighting){.glsl = scene->options.shading == LUM_SHADING_PHONG};
 
-    /* lumina's projection maps eye depth to clip z in [0, w] (math.h). With glClipControl's
-     * ZERO_TO_ONE, GL clips and maps depth the same way, so the matrix loads as it is;
-     * without it, z' = 2 z - w turns it into GL's [-w, w] (window depth (z'/w + 1) / 2 = z/w
-     * again, but the near plane then clips at z = -w instead of 0). */
+    /* lumina's projection maps eye depth to reversed clip z in [0, w], w at the near plane
+     * (math.h). With glClipControl's ZERO_TO_ONE, GL clips and maps depth the same way, so
+     * the matrix loads as it is; without it, z' = 2 z - w turns it into GL's [-w, w] (window
+     * depth (z'/w + 1) / 2 = z/w again, the same clip volume, but the remap rounds away the
+     * float precision near 0 that reversed-Z is for). */
     lum_mat4 p = *projection;
     if (clip_control) {
         glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
@@ -367,9 +368,10 @@ bool glref_lighting_setup(glref_lighting *g, const lum_scene *scene, const lum_m
         glCullFace(scene->options.cull == LUM_CULL_BACK ? GL_BACK : GL_FRONT);
     }
     glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LESS);
+    /* reversed-Z, as lumina: cleared to 0 (the far plane), the nearer surface larger */
+    glDepthFunc(GL_GREATER);
     glDepthMask(GL_TRUE);
-    glClearDepth(1.0);
+    glClearDepth(0.0);
     glDisable(GL_DITHER);
     glDisable(GL_BLEND);
     glDisable(GL_MULTISAMPLE);

@@ -1,0 +1,2 @@
+sanitize/src/math.o: src/math.c include/lumina/math.h
+include/lumina/math.h:

@@ -1,0 +1,1 @@
+sanitize/tests/alloc_hook.o: tests/alloc_hook.c

@@ -1,0 +1,3 @@
+sanitize/tests/support/cli_run.o: tests/support/cli_run.c \
+ tests/support/cli_run.h
+tests/support/cli_run.h:

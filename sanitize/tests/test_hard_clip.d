@@ -1,0 +1,11 @@
+sanitize/tests/test_hard_clip.o: tests/test_hard_clip.c \
+ include/lumina/raster.h include/lumina/error.h include/lumina/options.h \
+ include/lumina/shader.h include/lumina/lighting.h include/lumina/math.h \
+ tests/support/hard_raster.h
+include/lumina/raster.h:
+include/lumina/error.h:
+include/lumina/options.h:
+include/lumina/shader.h:
+include/lumina/lighting.h:
+include/lumina/math.h:
+tests/support/hard_raster.h:
