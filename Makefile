@@ -41,6 +41,9 @@ else
 BUILD   := build/release
 endif
 
+# `make` alone builds lumina: the stamp rule below would otherwise be the first target.
+.DEFAULT_GOAL := all
+
 # Missing libraries are installed (Debian/Ubuntu, as root) or named, before any compile.
 DEPS_STAMP := build/.deps-ok
 $(DEPS_STAMP):
