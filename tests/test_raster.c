@@ -18,6 +18,7 @@
 #include <setjmp.h>
 #include <cmocka.h>
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -249,6 +250,42 @@ static void test_depth_test_greater(void **state)
     }
 }
 
+/* The two ends of the reversed depth range with a finite far plane: a triangle on the near
+ * plane (z = w, depth 1) and one on the far plane (z = 0, depth 0) are both drawn against
+ * the cleared depth 0, the far one stored as FLT_MIN (the clamp that keeps it above the
+ * clear value, so that GREATER passes), the near one as exactly 1. */
+static void test_depth_range_ends_are_drawn(void **state)
+{
+    (void)state;
+    const float depths[2] = {1.0f, 0.0f}, stored[2] = {1.0f, FLT_MIN};
+    for (int k = 0; k < 2; k++) {
+        target t;
+        target_init(&t, 16, 16);
+        lum_vertex_in v[3] = {window_vertex(0, 0, depths[k], 2, 1, 16, 16),
+                              window_vertex(16, 0, depths[k], 2, 1, 16, 16),
+                              window_vertex(0, 16, depths[k], 2, 1, 16, 16)};
+        uint32_t idx[3] = {0, 1, 2};
+        lum_draw_call call = {
+            .vertices = v,
+            .vertex_count = 3,
+            .indices = idx,
+            .triangle_count = 1,
+            .program = counting_program(&t.u, LUM_INTERP_FLAT),
+            .raster = LUM_RASTER_FIXED,
+            .subpixel_bits = 8,
+            .finite_far = true,
+            .depth = {.depth_test = true, .depth_write = true},
+        };
+        lum_stats stats = {0};
+        assert_true(lum_draw(&t.fb, &call, &stats, NULL));
+        assert_int_equal(t.count[2 * 16 + 2], 1);
+        assert_true(t.fb.depth[2 * 16 + 2] == stored[k]);
+        /* centres with i + j + 1 < 16: the 16 on the diagonal lie on a right edge, not drawn */
+        assert_int_equal(stats.fragments_passed_depth, 120); /* 15 + 14 + ... + 1 */
+        target_free(&t);
+    }
+}
+
 /* Raster observer for the clipping test: counts the pieces and their outline edges. */
 typedef struct {
     int pieces, outline_edges;
@@ -375,6 +412,7 @@ int main(void)
         cmocka_unit_test(test_snap_ties_to_even),
         cmocka_unit_test(test_float_path_matches_reference_away_from_edges),
         cmocka_unit_test(test_depth_test_greater),
+        cmocka_unit_test(test_depth_range_ends_are_drawn),
         cmocka_unit_test(test_near_plane_clipping),
         cmocka_unit_test(test_cull_modes),
     };
