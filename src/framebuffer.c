@@ -46,8 +46,11 @@ void lum_framebuffer_clear(lum_framebuffer *fb, lum_vec4 color)
     size_t pixels = (size_t)fb->width * fb->height;
     uint8_t q[4] = {lum_quantize_channel(color.x), lum_quantize_channel(color.y),
                     lum_quantize_channel(color.z), lum_quantize_channel(color.w)};
-    for (size_t i = 0; i < pixels; i++) {
-        memcpy(&fb->rgba[i * 4], q, 4);
-        fb->depth[i] = LUM_DEPTH_CLEAR;
-    }
+    uint32_t word;
+    memcpy(&word, q, 4);
+    uint32_t *rgba = (uint32_t *)(void *)fb->rgba; /* malloc's alignment suits a uint32_t */
+    for (size_t i = 0; i < pixels; i++)
+        rgba[i] = word;
+    /* LUM_DEPTH_CLEAR is +0.0f, whose IEEE bits are all zero: one memset, the fastest fill. */
+    memset(fb->depth, 0, pixels * sizeof *fb->depth);
 }
