@@ -14,13 +14,49 @@
 #include <stdlib.h>
 #include <string.h>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #define BLOCK 8
 
-/* The smallest depth a fragment stores: the smallest normal float, above the cleared 0, so
+/* The depth convention (reversed-Z: nearer is larger), in one place: the clamp of a
+ * fragment's depth and the test it must pass against the stored one.
+ * The smallest depth a fragment stores: the smallest normal float, above the cleared 0, so
  * that geometry on a finite far plane (depth 0) still passes GREATER against the background
  * instead of vanishing. Under an infinite far plane near / distance reaches it only beyond
  * 1e38 times the near distance. */
 #define DEPTH_MIN FLT_MIN
+
+/* z clamped to [DEPTH_MIN, 1]; NaN becomes DEPTH_MIN. */
+static inline float depth_clamp(float z)
+{
+    return z > DEPTH_MIN ? (z < 1.0f ? z : 1.0f) : DEPTH_MIN;
+}
+
+/* GREATER: whether a fragment at depth z is nearer than the stored depth. */
+static inline bool depth_passes(float z, float stored)
+{
+    return z > stored;
+}
+
+#if defined(__SSE2__)
+/* depth_passes on four pixels: all ones in the lanes that pass (the same ordered >, false
+ * for NaN). */
+static inline __m128 depth_passes4(__m128 z, __m128 stored)
+{
+    return _mm_cmpgt_ps(z, stored);
+}
+#endif
+
+/* Built twice, for AVX2 and for the baseline (SSE2), the one the CPU runs chosen when the
+ * program starts (GCC's function multi-versioning), as in lighting_batch.c: both do the
+ * same IEEE operations in the same order (no FMA: -ffp-contract=off), so the same bits. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define VECTOR_CLONES
+#endif
 
 /* Bit (j * 8 + i) of a block mask is pixel (bx + i, by + j). */
 typedef uint64_t block_mask;
@@ -60,8 +96,6 @@ static block_mask partial_block_int64(const int64_t e00[3], const int64_t step_x
 }
 
 #if defined(__SSE2__)
-#include <emmintrin.h>
-
 /* |E| <= |e00| + 7 |step_x| + 7 |step_y| over the block: whether every value fits int32. */
 static bool block_fits_int32(const int64_t e00[3], const int64_t step_x[3], const int64_t step_y[3])
 {
@@ -268,16 +302,65 @@ static void block_edges_init(const lum_setup_triangle *t, int bx, int by, block_
     }
 }
 
-static void pixel_weights(const lum_setup_triangle *t, const block_edges *be, int bx, int by,
-                          int bit, float l[3])
+/* The weights and depths of the pixels of one block, by mask bit (j * BLOCK + i), as
+ * structure of arrays so that the loops over a row run over contiguous floats and
+ * vectorize. Filled for whole rows, from the first row with a covered pixel to the last
+ * (a triangle is convex: the rows between have covered pixels too); the uncovered pixels
+ * of those rows get finite values that nothing reads. */
+typedef struct {
+    float lambda[3][BLOCK * BLOCK];
+    float z[BLOCK * BLOCK];
+} block_values;
+
+/* Fixed path: lambda_k = (float)((E_k(0, 0) + j b_k 2^S + i a_k 2^S) / E_k(v_k)), eight
+ * pixels of a row at once. */
+static inline void block_weights_fixed(const lum_setup_triangle *t, int bx, int by, int row0,
+                                       int row1, block_values *v)
 {
-    if (t->mode != LUM_RASTER_FIXED) {
-        lum_raster_barycentrics(t, bx + bit % BLOCK, by + bit / BLOCK, l);
-        return;
-    }
-    const double i = bit % BLOCK, j = bit / BLOCK;
+    block_edges be;
+    block_edges_init(t, bx, by, &be);
+    const double inv_area2 = t->inv_area2;
     for (int k = 0; k < 3; k++)
-        l[k] = (float)((be->e00[k] + j * be->step_y[k] + i * be->step_x[k]) * t->inv_area2);
+        for (int j = row0; j <= row1; j++) {
+            const double row = be.e00[k] + (double)j * be.step_y[k];
+            const double step_x = be.step_x[k];
+            float *out = &v->lambda[k][j * BLOCK];
+            for (int i = 0; i < BLOCK; i++)
+                out[i] = (float)((row + (double)i * step_x) * inv_area2);
+        }
+}
+
+static inline void block_weights_float(const lum_setup_triangle *t, int bx, int by, int row0,
+                                       int row1, block_values *v)
+{
+    for (int bit = row0 * BLOCK; bit < (row1 + 1) * BLOCK; bit++) {
+        float l[3];
+        lum_raster_barycentrics(t, bx + bit % BLOCK, by + bit / BLOCK, l);
+        for (int k = 0; k < 3; k++)
+            v->lambda[k][bit] = l[k];
+    }
+}
+
+/* Depth is linear in screen space: z = sum lambda_k z_k (GL 2.1 section 3.5.1), clamped. */
+static inline void block_depths(const lum_setup_triangle *t, int row0, int row1, block_values *v)
+{
+    const float z0 = t->z[0], z1 = t->z[1], z2 = t->z[2];
+    const float *l0 = v->lambda[0], *l1 = v->lambda[1], *l2 = v->lambda[2];
+    for (int j = row0; j <= row1; j++)
+        for (int i = j * BLOCK; i < (j + 1) * BLOCK; i++)
+            v->z[i] = depth_clamp(lum_depth_sum(l0[i] * z0, l1[i] * z1, l2[i] * z2));
+}
+
+/* The weights and depths of rows row0..row1 of block (bx, by). */
+VECTOR_CLONES
+static void block_values_rows(const lum_setup_triangle *t, int bx, int by, int row0, int row1,
+                              block_values *v)
+{
+    if (t->mode == LUM_RASTER_FIXED)
+        block_weights_fixed(t, bx, by, row0, row1, v);
+    else
+        block_weights_float(t, bx, by, row0, row1, v);
+    block_depths(t, row0, row1, v);
 }
 
 /* Store a batch's colours: clamp to [0, 1] and round to 8 bits (lum_quantize_channel, in a
@@ -318,43 +401,114 @@ static void shade_pending(lum_framebuffer *fb, const lum_setup_triangle *t, cons
     f->batch.count = 0;
 }
 
+/* The pixels of `covered` (bit i: pixel i of a block row) that pass the depth test, with
+ * their depths written (stored: the row's depth buffer), one pixel at a time. */
+static unsigned depth_test_pixels(float *stored, const float *z, unsigned covered,
+                                  lum_depth_state depth)
+{
+    unsigned pass = covered;
+    for (unsigned m = covered; m; m &= m - 1) {
+        int i = __builtin_ctz(m);
+        if (depth.depth_test && !depth_passes(z[i], stored[i]))
+            pass &= ~(1u << i);
+        else if (depth.depth_write)
+            stored[i] = z[i];
+    }
+    return pass;
+}
+
+#if defined(__SSE2__)
+/* depth_test_pixels for a whole row, four pixels an instruction. It writes all eight depths,
+ * the old value where a pixel does not pass: the row lies in this thread's tile (tiles are
+ * whole blocks). */
+static unsigned depth_test_row_sse2(float *stored, const float *z, unsigned covered,
+                                    lum_depth_state depth)
+{
+    const __m128i lane_bit = _mm_setr_epi32(1, 2, 4, 8);
+    unsigned pass = 0;
+    for (int h = 0; h < BLOCK; h += 4) {
+        const __m128 zh = _mm_loadu_ps(z + h), old = _mm_loadu_ps(stored + h);
+        const __m128i bits = _mm_and_si128(_mm_set1_epi32((int)(covered >> h)), lane_bit);
+        __m128 take = _mm_castsi128_ps(_mm_cmpeq_epi32(bits, lane_bit));
+        if (depth.depth_test)
+            take = _mm_and_ps(take, depth_passes4(zh, old));
+        if (depth.depth_write)
+            _mm_storeu_ps(stored + h, _mm_or_ps(_mm_and_ps(take, zh), _mm_andnot_ps(take, old)));
+        pass |= (unsigned)_mm_movemask_ps(take) << h;
+    }
+    return pass;
+}
+#endif
+
+/* The covered pixels of a block row that pass the depth test, with their depths written;
+ * `columns` of the row's pixels lie in the framebuffer (a row cut by its right side is
+ * tested pixel by pixel, reading nothing beyond it). */
+static unsigned depth_test_row(float *stored, const float *z, unsigned covered, int columns,
+                               lum_depth_state depth)
+{
+#if defined(__SSE2__)
+    if (columns >= BLOCK)
+        return depth_test_row_sse2(stored, z, covered, depth);
+#else
+    (void)columns;
+#endif
+    return depth_test_pixels(stored, z, covered, depth);
+}
+
+/* Queue the fragments `pass` of row j of block (bx, by) for shading. A whole row, when the
+ * batch has room for it, is copied eight at once. */
+static inline void queue_row(lum_framebuffer *fb, const lum_setup_triangle *t, const lum_program *p,
+                             const block_values *v, int bx, int by, int j, unsigned pass,
+                             pending_fragments *f)
+{
+    lum_fragment_batch *b = &f->batch;
+    const int row = j * BLOCK;
+    if (pass == (1u << BLOCK) - 1 && b->count <= LUM_FRAGMENT_BATCH - BLOCK) {
+        const int n = b->count;
+        for (int i = 0; i < BLOCK; i++) {
+            b->x[n + i] = bx + i;
+            b->y[n + i] = by + j;
+            b->depth[n + i] = v->z[row + i];
+        }
+        for (int k = 0; k < 3; k++)
+            memcpy(&f->weights.lambda[k][n], &v->lambda[k][row], BLOCK * sizeof(float));
+        b->count += BLOCK;
+        return;
+    }
+    for (unsigned m = pass; m; m &= m - 1) {
+        const int i = __builtin_ctz(m);
+        if (b->count == LUM_FRAGMENT_BATCH)
+            shade_pending(fb, t, p, f);
+        const int n = b->count++;
+        b->x[n] = bx + i;
+        b->y[n] = by + j;
+        b->depth[n] = v->z[row + i];
+        for (int k = 0; k < 3; k++)
+            f->weights.lambda[k][n] = v->lambda[k][row + i];
+    }
+}
+
 /* Depth-test the covered pixels of one block and queue the survivors for shading. */
 static block_mask depth_test_block(lum_framebuffer *fb, const lum_setup_triangle *t,
                                    const lum_program *p, lum_depth_state depth, int bx, int by,
                                    block_mask covered, pending_fragments *f, lum_stats *stats)
 {
-    block_edges be;
-    if (t->mode == LUM_RASTER_FIXED)
-        block_edges_init(t, bx, by, &be);
-
+    const int row0 = __builtin_ctzll(covered) / BLOCK;
+    const int row1 = (BLOCK * BLOCK - 1 - __builtin_clzll(covered)) / BLOCK;
+    block_values v;
+    block_values_rows(t, bx, by, row0, row1, &v);
     block_mask passed = 0;
-    lum_fragment_batch *b = &f->batch;
-    const float z0 = t->z[0], z1 = t->z[1], z2 = t->z[2];
-    for (block_mask m = covered; m; m &= m - 1) {
-        int bit = __builtin_ctzll(m);
-        int x = bx + bit % BLOCK, y = by + bit / BLOCK;
-        float l[3];
-        pixel_weights(t, &be, bx, by, bit, l);
-        /* Depth is linear in screen space: z = sum lambda_k z_k (GL 2.1 section 3.5.1). */
-        float z = lum_depth_sum(l[0] * z0, l[1] * z1, l[2] * z2);
-        z = z > DEPTH_MIN ? (z < 1.0f ? z : 1.0f) : DEPTH_MIN;
-        float *stored = &fb->depth[(size_t)y * fb->width + x];
-        if (depth.depth_test && !(z > *stored))
+    for (int j = row0; j <= row1; j++) {
+        const unsigned covered_row = (unsigned)(covered >> (j * BLOCK)) & ((1u << BLOCK) - 1);
+        float *stored = &fb->depth[(size_t)(by + j) * fb->width + bx];
+        const unsigned pass =
+            depth_test_row(stored, &v.z[j * BLOCK], covered_row, fb->width - bx, depth);
+        if (!pass)
             continue;
-        if (depth.depth_write)
-            *stored = z;
-        passed |= (block_mask)1 << bit;
-        if (b->count == LUM_FRAGMENT_BATCH)
-            shade_pending(fb, t, p, f);
-        int n = b->count++;
-        b->x[n] = x;
-        b->y[n] = y;
-        b->depth[n] = z;
-        f->weights.lambda[0][n] = l[0];
-        f->weights.lambda[1][n] = l[1];
-        f->weights.lambda[2][n] = l[2];
-        stats->fragments_passed_depth++;
+        queue_row(fb, t, p, &v, bx, by, j, pass, f);
+        passed |= (block_mask)pass << (j * BLOCK);
     }
+    stats->fragments_passed_depth += __builtin_popcountll(passed);
     return passed;
 }
 
