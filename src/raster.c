@@ -363,19 +363,25 @@ static void block_values_rows(const lum_setup_triangle *t, int bx, int by, int r
     block_depths(t, row0, row1, v);
 }
 
-/* Store a batch's colours: clamp to [0, 1] and round to 8 bits (lum_quantize_channel, in a
- * loop over the batch), then write each pixel's four bytes. */
+/* Store a batch's colours: clamp to [0, 1] and round to 8 bits (lum_quantize_channel, its
+ * two steps each in a loop over the batch: fused, the compiler branches on the clamp's
+ * constant results and vectorizes neither), then write each pixel's four bytes. */
+VECTOR_CLONES
 static void store_batch(lum_framebuffer *fb, const lum_fragment_batch *b, const lum_vec4 *color)
 {
-    uint8_t q[LUM_FRAGMENT_BATCH][4];
-    for (int i = 0; i < b->count; i++) {
-        q[i][0] = lum_quantize_channel(color[i].x);
-        q[i][1] = lum_quantize_channel(color[i].y);
-        q[i][2] = lum_quantize_channel(color[i].z);
-        q[i][3] = lum_quantize_channel(color[i].w);
+    const int n = b->count;
+    float clamped[4 * LUM_FRAGMENT_BATCH];
+    for (int i = 0; i < n; i++) {
+        clamped[4 * i + 0] = lum_clamp_channel(color[i].x);
+        clamped[4 * i + 1] = lum_clamp_channel(color[i].y);
+        clamped[4 * i + 2] = lum_clamp_channel(color[i].z);
+        clamped[4 * i + 3] = lum_clamp_channel(color[i].w);
     }
-    for (int i = 0; i < b->count; i++)
-        memcpy(&fb->rgba[((size_t)b->y[i] * fb->width + b->x[i]) * 4], q[i], 4);
+    uint8_t q[4 * LUM_FRAGMENT_BATCH];
+    for (int c = 0; c < 4 * n; c++)
+        q[c] = lum_round_channel(clamped[c]);
+    for (int i = 0; i < n; i++)
+        memcpy(&fb->rgba[((size_t)b->y[i] * fb->width + b->x[i]) * 4], &q[4 * i], 4);
 }
 
 /* The fragments of one triangle that passed the depth test and wait to be shaded: filled

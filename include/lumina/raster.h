@@ -57,12 +57,22 @@ void lum_framebuffer_free(lum_framebuffer *fb);
 /* Fill colour (clamped and quantized like any fragment) and depth LUM_DEPTH_CLEAR. */
 void lum_framebuffer_clear(lum_framebuffer *fb, lum_vec4 color);
 /* round(clamp(c, 0, 1) * 255): NaN becomes 0, so no NaN ever reaches a pixel. Inline: the
- * raster loop calls it four times per fragment. */
+ * raster loop calls it four times per fragment. The two steps are apart so that a batch
+ * can run each in its own loop, which the compiler vectorizes (raster.c's store_batch). */
+static inline float lum_clamp_channel(float c)
+{
+    /* Written so that NaN fails the first comparison and becomes 0; two selects one after
+     * the other (not nested), which vectorize. */
+    float nonnegative = c > 0.0f ? c : 0.0f;
+    return nonnegative < 1.0f ? nonnegative : 1.0f;
+}
+static inline uint8_t lum_round_channel(float clamped)
+{
+    return (uint8_t)(clamped * 255.0f + 0.5f);
+}
 static inline uint8_t lum_quantize_channel(float c)
 {
-    /* Written so that NaN fails both comparisons and becomes 0. */
-    float clamped = c > 0.0f ? (c < 1.0f ? c : 1.0f) : 0.0f;
-    return (uint8_t)(clamped * 255.0f + 0.5f);
+    return lum_round_channel(lum_clamp_channel(c));
 }
 void lum_framebuffer_store(lum_framebuffer *fb, int x, int y, lum_vec4 color);
 
