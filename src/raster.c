@@ -75,13 +75,15 @@ static block_mask bbox_mask(const lum_setup_triangle *t, int bx, int by)
     return m;
 }
 
-/* The pixels of a block where E_k >= 0 for k = 0, 1, 2, E_k at pixel (i, j) of the block
- * being e00_k + i step_x_k + j step_y_k: exact in int64, one pixel at a time. */
+/* The pixels of rows j0 .. j1 of a block where E_k >= 0 for k = 0, 1, 2, E_k at pixel
+ * (i, j) of the block being e00_k + i step_x_k + j step_y_k: exact in int64, one pixel at a
+ * time. (The rows outside the triangle's bounding box are not tested: the caller masks
+ * them off.) */
 static block_mask partial_block_int64(const int64_t e00[3], const int64_t step_x[3],
-                                      const int64_t step_y[3])
+                                      const int64_t step_y[3], int j0, int j1)
 {
     block_mask m = 0;
-    for (int j = 0; j < BLOCK; j++) {
+    for (int j = j0; j <= j1; j++) {
         int64_t e[3];
         for (int k = 0; k < 3; k++)
             e[k] = e00[k] + j * step_y[k];
@@ -111,19 +113,20 @@ static bool block_fits_int32(const int64_t e00[3], const int64_t step_x[3], cons
  * but edges longer than about 2300 pixels at 8 sub-pixel bits): the same exact integers,
  * so the same mask. A row's sign bits are the 8 bits of the row, lowest pixel first. */
 static block_mask partial_block(const int64_t e00[3], const int64_t step_x[3],
-                                const int64_t step_y[3])
+                                const int64_t step_y[3], int j0, int j1)
 {
     if (!block_fits_int32(e00, step_x, step_y))
-        return partial_block_int64(e00, step_x, step_y);
+        return partial_block_int64(e00, step_x, step_y, j0, j1);
     __m128i left[3], right[3], down[3];
     for (int k = 0; k < 3; k++) {
-        int32_t e = (int32_t)e00[k], sx = (int32_t)step_x[k];
+        /* row j0's first value: within the block's bound, so within int32 */
+        int32_t e = (int32_t)(e00[k] + j0 * step_y[k]), sx = (int32_t)step_x[k];
         left[k] = _mm_setr_epi32(e, e + sx, e + 2 * sx, e + 3 * sx);
         right[k] = _mm_setr_epi32(e + 4 * sx, e + 5 * sx, e + 6 * sx, e + 7 * sx);
         down[k] = _mm_set1_epi32((int32_t)step_y[k]);
     }
     block_mask m = 0;
-    for (int j = 0; j < BLOCK; j++) {
+    for (int j = j0; j <= j1; j++) {
         __m128i l = _mm_or_si128(_mm_or_si128(left[0], left[1]), left[2]);
         __m128i r = _mm_or_si128(_mm_or_si128(right[0], right[1]), right[2]);
         /* a clear sign bit: all three edges non-negative at that pixel */
@@ -139,9 +142,9 @@ static block_mask partial_block(const int64_t e00[3], const int64_t step_x[3],
 }
 #else
 static block_mask partial_block(const int64_t e00[3], const int64_t step_x[3],
-                                const int64_t step_y[3])
+                                const int64_t step_y[3], int j0, int j1)
 {
-    return partial_block_int64(e00, step_x, step_y);
+    return partial_block_int64(e00, step_x, step_y, j0, j1);
 }
 #endif
 
@@ -176,7 +179,10 @@ static block_mask coverage_fixed(const lum_setup_triangle *t, int bx, int by, lu
     for (int k = 0; k < 3; k++)
         if (whole[k])
             e00[k] = step_x[k] = step_y[k] = 0;
-    return partial_block(e00, step_x, step_y) & box;
+    /* only the rows of the bounding box: a small triangle's are few */
+    const int j0 = t->min_y > by ? t->min_y - by : 0;
+    const int j1 = t->max_y < by + BLOCK - 1 ? t->max_y - by : BLOCK - 1;
+    return partial_block(e00, step_x, step_y, j0, j1) & box;
 }
 
 static block_mask coverage_float(const lum_setup_triangle *t, int bx, int by)

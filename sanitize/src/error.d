@@ -1,2 +1,0 @@
-sanitize/src/error.o: src/error.c include/lumina/error.h
-include/lumina/error.h:

@@ -1,2 +1,0 @@
-sanitize/src/options.o: src/options.c include/lumina/options.h
-include/lumina/options.h:

@@ -1,9 +1,0 @@
-sanitize/src/raster.o: src/raster.c include/lumina/raster.h \
- include/lumina/error.h include/lumina/options.h include/lumina/shader.h \
- include/lumina/lighting.h include/lumina/math.h
-include/lumina/raster.h:
-include/lumina/error.h:
-include/lumina/options.h:
-include/lumina/shader.h:
-include/lumina/lighting.h:
-include/lumina/math.h:

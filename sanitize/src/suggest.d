@@ -1,2 +1,0 @@
-sanitize/src/suggest.o: src/suggest.c include/lumina/suggest.h
-include/lumina/suggest.h:

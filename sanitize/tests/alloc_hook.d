@@ -1,1 +1,0 @@
-sanitize/tests/alloc_hook.o: tests/alloc_hook.c

@@ -1,6 +1,0 @@
-sanitize/tests/test_mesh.o: tests/test_mesh.c include/lumina/mesh.h \
- include/lumina/error.h include/lumina/lighting.h include/lumina/math.h
-include/lumina/mesh.h:
-include/lumina/error.h:
-include/lumina/lighting.h:
-include/lumina/math.h:

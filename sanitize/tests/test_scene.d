@@ -1,9 +1,0 @@
-sanitize/tests/test_scene.o: tests/test_scene.c include/lumina/scene.h \
- include/lumina/error.h include/lumina/lighting.h include/lumina/math.h \
- include/lumina/mesh.h include/lumina/options.h
-include/lumina/scene.h:
-include/lumina/error.h:
-include/lumina/lighting.h:
-include/lumina/math.h:
-include/lumina/mesh.h:
-include/lumina/options.h:
