@@ -10,6 +10,30 @@
 
 #include "lumina/threads.h"
 
+/* buf if it holds `needed` items of `size` bytes, else a new block of that many (at least
+ * one; the old block is freed, its contents not kept), NULL if none can be had; *capacity
+ * follows. */
+static void *reserve(void *buf, int *capacity, int needed, size_t size)
+{
+    if (buf && needed <= *capacity)
+        return buf;
+    free(buf);
+    int n = needed > 0 ? needed : 1;
+    void *grown = malloc((size_t)n * size);
+    *capacity = grown ? n : 0;
+    return grown;
+}
+
+void lum_draw_scratch_free(lum_draw_scratch *s)
+{
+    free(s->shaded);
+    free(s->pending);
+    free(s->clip_pool);
+    free(s->tile_first);
+    free(s->tile_tris);
+    *s = (lum_draw_scratch){0};
+}
+
 static bool clip_position_is_finite(const lum_clip_vertex *v)
 {
     return isfinite(v->position.x) && isfinite(v->position.y) && isfinite(v->position.z) &&
@@ -155,14 +179,13 @@ static void draw_immediate(lum_framebuffer *fb, const lum_draw_call *call,
 typedef struct {
     lum_framebuffer *fb;
     const lum_draw_call *call;
-    lum_setup_triangle *tris;
+    lum_setup_triangle *tris; /* PENDING_TRIANGLES, in the scratch */
     int tri_count;
-    lum_clip_vertex *pool;
+    lum_clip_vertex *pool; /* PENDING_CLIP_VERTICES, in the scratch */
     int pool_count;
     int tiles_x, tiles_y;
-    int *tile_first; /* tiles_x * tiles_y + 1 offsets into tile_tris */
-    int *tile_tris;  /* triangle numbers per tile, in submission order */
-    int tile_tris_cap;
+    int *tile_first;           /* tiles_x * tiles_y + 1 offsets into tile_tris */
+    lum_draw_scratch *scratch; /* owns tile_tris: triangle numbers per tile, in order */
     atomic_int next_tile;
     lum_stats thread_stats[LUM_MAX_THREADS];
 } tiled_draw;
@@ -191,13 +214,11 @@ static bool bin_triangles(tiled_draw *d)
                 d->tile_first[ty * d->tiles_x + tx + 1]++;
         refs += (long)(tx1 - tx0 + 1) * (ty1 - ty0 + 1);
     }
-    if (refs > d->tile_tris_cap) {
-        int *grown = realloc(d->tile_tris, (size_t)refs * sizeof *grown);
-        if (!grown)
-            return false;
-        d->tile_tris = grown;
-        d->tile_tris_cap = (int)refs;
-    }
+    lum_draw_scratch *s = d->scratch;
+    s->tile_tris = reserve(s->tile_tris, &s->tile_tris_capacity, (int)refs, sizeof *s->tile_tris);
+    if (!s->tile_tris)
+        return false;
+    int *tile_tris = s->tile_tris;
     for (int k = 0; k < tiles; k++)
         d->tile_first[k + 1] += d->tile_first[k];
     /* fill with a cursor per tile, reusing the counts: next = first, moving up */
@@ -210,7 +231,7 @@ static bool bin_triangles(tiled_draw *d)
         tile_range(&d->tris[i], &tx0, &ty0, &tx1, &ty1);
         for (int ty = ty0; ty <= ty1; ty++)
             for (int tx = tx0; tx <= tx1; tx++)
-                d->tile_tris[next[ty * d->tiles_x + tx + 1]++] = i;
+                tile_tris[next[ty * d->tiles_x + tx + 1]++] = i;
     }
     /* now next[k + 1] = the end of tile k = first[k + 1]: tile_first is the CSR index */
     return true;
@@ -228,8 +249,9 @@ static void raster_tiles_job(void *ctx, int thread)
         int x0 = (tile % d->tiles_x) * TILE, y0 = (tile / d->tiles_x) * TILE;
         int x1 = x0 + TILE - 1 < d->fb->width - 1 ? x0 + TILE - 1 : d->fb->width - 1;
         int y1 = y0 + TILE - 1 < d->fb->height - 1 ? y0 + TILE - 1 : d->fb->height - 1;
+        const int *tile_tris = d->scratch->tile_tris;
         for (int k = d->tile_first[tile]; k < d->tile_first[tile + 1]; k++)
-            lum_raster_triangle_in_tile(d->fb, &d->tris[d->tile_tris[k]], &d->call->program,
+            lum_raster_triangle_in_tile(d->fb, &d->tris[tile_tris[k]], &d->call->program,
                                         d->call->depth, x0, y0, x1, y1, stats);
     }
 }
@@ -285,8 +307,24 @@ static void shade_vertices_job(void *ctx, int thread)
     lum_shade_vertices(&j->call->program, j->call->vertices + lo, hi - lo, j->shaded + lo);
 }
 
+/* The threaded draw's buffers in the scratch, false if they cannot be had. */
+static bool reserve_tiled(tiled_draw *d, lum_draw_scratch *s)
+{
+    s->pending = reserve(s->pending, &s->pending_capacity, PENDING_TRIANGLES, sizeof *s->pending);
+    s->clip_pool =
+        reserve(s->clip_pool, &s->clip_pool_capacity, PENDING_CLIP_VERTICES, sizeof *s->clip_pool);
+    s->tile_first = reserve(s->tile_first, &s->tile_first_capacity, d->tiles_x * d->tiles_y + 1,
+                            sizeof *s->tile_first);
+    d->scratch = s;
+    d->tris = s->pending;
+    d->pool = s->clip_pool;
+    d->tile_first = s->tile_first;
+    return d->tris && d->pool && d->tile_first;
+}
+
 static bool draw_tiled(lum_framebuffer *fb, const lum_draw_call *call,
-                       const lum_clip_vertex *shaded, lum_stats *stats, lum_error *err)
+                       const lum_clip_vertex *shaded, lum_draw_scratch *scratch, lum_stats *stats,
+                       lum_error *err)
 {
     tiled_draw *d = calloc(1, sizeof *d);
     if (!d)
@@ -295,10 +333,7 @@ static bool draw_tiled(lum_framebuffer *fb, const lum_draw_call *call,
     d->call = call;
     d->tiles_x = (fb->width + TILE - 1) / TILE;
     d->tiles_y = (fb->height + TILE - 1) / TILE;
-    d->tris = malloc(PENDING_TRIANGLES * sizeof *d->tris);
-    d->pool = malloc(PENDING_CLIP_VERTICES * sizeof *d->pool);
-    d->tile_first = malloc(((size_t)d->tiles_x * d->tiles_y + 1) * sizeof *d->tile_first);
-    bool ok = d->tris && d->pool && d->tile_first;
+    bool ok = reserve_tiled(d, scratch);
     lum_clip_planes planes = lum_clip_planes_for_viewport(fb->width, fb->height, call->finite_far);
     for (int i = 0; ok && i < call->triangle_count; i++) {
         const lum_clip_vertex *v[3];
@@ -333,18 +368,16 @@ static bool draw_tiled(lum_framebuffer *fb, const lum_draw_call *call,
     int threads = lum_thread_pool_size(call->pool);
     for (int t = 0; t < threads; t++)
         add_raster_stats(stats, &d->thread_stats[t]);
-    free(d->tris);
-    free(d->pool);
-    free(d->tile_first);
-    free(d->tile_tris);
     free(d);
     return ok;
 }
 
-bool lum_draw(lum_framebuffer *fb, const lum_draw_call *call, lum_stats *stats, lum_error *err)
+static bool draw_in(lum_framebuffer *fb, const lum_draw_call *call, lum_draw_scratch *scratch,
+                    lum_stats *stats, lum_error *err)
 {
-    lum_clip_vertex *shaded =
-        malloc((size_t)(call->vertex_count > 0 ? call->vertex_count : 1) * sizeof *shaded);
+    scratch->shaded = reserve(scratch->shaded, &scratch->shaded_capacity, call->vertex_count,
+                              sizeof *scratch->shaded);
+    lum_clip_vertex *shaded = scratch->shaded;
     if (!shaded)
         return lum_fail_oom(err, NULL);
     double t0 = now(call->measure_time);
@@ -355,9 +388,18 @@ bool lum_draw(lum_framebuffer *fb, const lum_draw_call *call, lum_stats *stats, 
 
     bool ok = true;
     if (lum_thread_pool_size(call->pool) > 1 && !call->hooks)
-        ok = draw_tiled(fb, call, shaded, stats, err);
+        ok = draw_tiled(fb, call, shaded, scratch, stats, err);
     else
         draw_immediate(fb, call, shaded, stats);
-    free(shaded);
+    return ok;
+}
+
+bool lum_draw(lum_framebuffer *fb, const lum_draw_call *call, lum_stats *stats, lum_error *err)
+{
+    if (call->scratch)
+        return draw_in(fb, call, call->scratch, stats, err);
+    lum_draw_scratch own = {0};
+    bool ok = draw_in(fb, call, &own, stats, err);
+    lum_draw_scratch_free(&own);
     return ok;
 }

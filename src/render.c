@@ -298,10 +298,11 @@ void lum_render_plan_free(lum_render_plan *plan)
         batch_free(&plan->batches[i]);
     free(plan->batches);
     free(plan->lights);
+    lum_draw_scratch_free(&plan->scratch);
     *plan = (lum_render_plan){0};
 }
 
-static bool draw_batch(const lum_render_plan *plan, const lum_render_batch *b,
+static bool draw_batch(lum_render_plan *plan, const lum_render_batch *b,
                        const lum_render_request *request, lum_thread_pool *pool,
                        lum_framebuffer *fb, lum_stats *stats, lum_error *err)
 {
@@ -333,14 +334,15 @@ static bool draw_batch(const lum_render_plan *plan, const lum_render_batch *b,
         .hooks = request->hooks,
         .measure_time = request->measure_time,
         .pool = pool,
+        .scratch = &plan->scratch,
     };
     if (request->before_draw)
         request->before_draw(request->ctx, b->object_index, &call);
     return lum_draw(fb, &call, stats, err);
 }
 
-bool lum_render_frame(const lum_render_plan *plan, const lum_render_request *request,
-                      lum_framebuffer *fb, lum_stats *stats, lum_error *err)
+bool lum_render_frame(lum_render_plan *plan, const lum_render_request *request, lum_framebuffer *fb,
+                      lum_stats *stats, lum_error *err)
 {
     static const lum_render_request plain = {.output = LUM_OUTPUT_COLOR};
     if (!request)

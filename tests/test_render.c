@@ -456,6 +456,37 @@ static void test_same_image_for_every_thread_count(void **state)
     }
 }
 
+/* A plan drawn again (--frames) reuses the memory its first frame grew: the same shaded-vertex
+ * and pending-triangle buffers (nothing allocated, no page touched for the first time), and
+ * the same image as a render from scratch, on one thread and on the threaded draw. */
+static void test_frames_of_a_plan_reuse_its_memory(void **state)
+{
+    (void)state;
+    for (int threads = 1; threads <= 2; threads++) {
+        lum_scene scene;
+        lum_error err = {0};
+        assert_true(lum_scene_parse(THREADS_SCENE, "threads.scene", &scene, &err));
+        lum_framebuffer once = {0}, again = {0};
+        lum_stats stats;
+        render_with_threads(&scene, threads, &once, &stats);
+        lum_render_plan plan;
+        assert_true(lum_render_prepare(&scene, &plan, &err));
+        assert_true(lum_render_frame(&plan, NULL, &again, NULL, &err));
+        const lum_draw_scratch first = plan.scratch;
+        assert_non_null(first.shaded);
+        assert_true(threads == 1 || first.pending);
+        assert_true(lum_render_frame(&plan, NULL, &again, NULL, &err));
+        assert_ptr_equal(plan.scratch.shaded, first.shaded);
+        assert_ptr_equal(plan.scratch.pending, first.pending);
+        assert_ptr_equal(plan.scratch.tile_tris, first.tile_tris);
+        assert_memory_equal(once.rgba, again.rgba, (size_t)once.width * once.height * 4);
+        lum_render_plan_free(&plan);
+        lum_framebuffer_free(&once);
+        lum_framebuffer_free(&again);
+        lum_scene_free(&scene);
+    }
+}
+
 int main(void)
 {
     feenableexcept(FE_INVALID | FE_DIVBYZERO | FE_OVERFLOW);
@@ -469,6 +500,7 @@ int main(void)
         cmocka_unit_test(test_color_material_from_obj_vertex_colors),
         cmocka_unit_test(test_obj_materials_render),
         cmocka_unit_test(test_same_image_for_every_thread_count),
+        cmocka_unit_test(test_frames_of_a_plan_reuse_its_memory),
     };
     return cmocka_run_group_tests_name("render", tests, NULL, NULL);
 }

@@ -239,6 +239,28 @@ void lum_raster_triangle_in_tile(lum_framebuffer *fb, const lum_setup_triangle *
 /* ---- one draw call (draw.c) ---- */
 typedef struct lum_thread_pool lum_thread_pool;
 
+/* The memory a draw call works in, kept from one call to the next: a frame drawn again
+ * allocates nothing and touches no new pages (freed, the shaded-vertex array of a large mesh
+ * went back to the kernel each frame and every page of it faulted again, which cost more
+ * than shading it). Start it zeroed; lum_draw grows it to what a call needs; free it with
+ * lum_draw_scratch_free. One draw at a time may use a scratch. */
+typedef struct {
+    lum_clip_vertex *shaded; /* the vertex stage's output, one per vertex */
+    int shaded_capacity;
+    /* the threaded draw's buffers (draw.c): set-up triangles, clip pieces' vertices, and
+     * the lists of triangles per screen tile */
+    lum_setup_triangle *pending;
+    int pending_capacity;
+    lum_clip_vertex *clip_pool;
+    int clip_pool_capacity;
+    int *tile_first;
+    int tile_first_capacity;
+    int *tile_tris;
+    int tile_tris_capacity;
+} lum_draw_scratch;
+
+void lum_draw_scratch_free(lum_draw_scratch *s);
+
 typedef struct {
     const lum_vertex_in *vertices;
     int vertex_count;
@@ -257,10 +279,12 @@ typedef struct {
      * draw runs on one thread (the observers see triangles in order). The image is the
      * same for any number of threads. */
     lum_thread_pool *pool;
+    /* Memory kept across calls (above), or NULL: the call allocates its own and frees it. */
+    lum_draw_scratch *scratch;
 } lum_draw_call;
 
 /* Shade, clip, set up and rasterize every triangle of the call. False (err filled) only if
- * memory for the shaded vertices cannot be had. */
+ * memory for the shaded vertices (or the threaded draw's buffers) cannot be had. */
 bool lum_draw(lum_framebuffer *fb, const lum_draw_call *call, lum_stats *stats, lum_error *err);
 
 #endif

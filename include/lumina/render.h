@@ -52,6 +52,7 @@ typedef struct {
     lum_light *lights; /* scene->light_count, in eye space */
     lum_render_batch *batches;
     int batch_count;
+    lum_draw_scratch scratch; /* the draws' working memory, kept from frame to frame */
 } lum_render_plan;
 
 /* Build every object's mesh (face or vertex normals as the options say). On failure err
@@ -60,8 +61,9 @@ bool lum_render_prepare(const lum_scene *scene, lum_render_plan *plan, lum_error
 void lum_render_plan_free(lum_render_plan *plan);
 
 /* Clear fb (initialized or resized to the scene's size first if it is not) and draw every
- * batch. request and stats may be NULL. */
-bool lum_render_frame(const lum_render_plan *plan, const lum_render_request *request,
-                      lum_framebuffer *fb, lum_stats *stats, lum_error *err);
+ * batch, in the plan's scratch memory (so one frame of a plan at a time). request and stats
+ * may be NULL. */
+bool lum_render_frame(lum_render_plan *plan, const lum_render_request *request, lum_framebuffer *fb,
+                      lum_stats *stats, lum_error *err);
 
 #endif
