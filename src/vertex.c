@@ -2,14 +2,12 @@
  * triangle corner: indexed vertices are shaded once, as on a GPU's post-transform cache). */
 #include "lumina/raster.h"
 
-#include <string.h>
-
+/* Only the program's varying_count varyings are written: nothing downstream reads the other
+ * slots (clipping interpolates varying_count of them, the raster stage the same), so they
+ * are left as they are instead of being cleared at 64 bytes a vertex. */
 void lum_shade_vertices(const lum_program *p, const lum_vertex_in *in, int count,
                         lum_clip_vertex *out)
 {
-    /* Unused varying slots are zeroed so clipping can interpolate all of them safely. */
-    for (int i = 0; i < count; i++)
-        memset(out[i].varyings, 0, sizeof out[i].varyings);
     if (p->vertex_batch) {
         p->vertex_batch(p->uniforms, in, count, out);
         return;

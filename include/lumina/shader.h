@@ -69,14 +69,16 @@ typedef struct {
 typedef void (*lum_fragment_shader_fn)(const void *uniforms, const lum_fragment_batch *batch,
                                        lum_vec4 *out);
 
-/* A vertex as the vertex stage leaves it: the clip-space position and the varyings. */
+/* A vertex as the vertex stage leaves it: the clip-space position and the varyings (the
+ * program's varying_count of them; the other slots are not read and may hold anything). */
 typedef struct {
     lum_vec4 position; /* clip space */
     float varyings[LUM_MAX_VARYINGS];
 } lum_clip_vertex;
 
-/* Optional: the vertex shader over `count` vertices at once (out's varyings arrive zeroed),
- * with exactly the results of calling the program's vertex shader on each; the built-in
+/* Optional: the vertex shader over `count` vertices at once (writing each out's position and
+ * its first varying_count varyings), with exactly the results of calling the program's
+ * vertex shader on each; the built-in
  * per-vertex lighting uses it to light a batch of vertices one light at a time. */
 typedef void (*lum_vertex_batch_fn)(const void *uniforms, const lum_vertex_in *in, int count,
                                     lum_clip_vertex *out);
