@@ -314,8 +314,8 @@ static char *aov_path(const char *output, const char *name)
 static void print_stats(const lum_stats *s, const lum_scene *scene)
 {
     printf("stats for %s (%dx%d):\n", scene->source, scene->width, scene->height);
-    printf("  vertex   %9.3f ms  %ld vertices shaded\n", 1e3 * s->seconds_vertex,
-           s->vertices_shaded);
+    printf("  vertex   %9.3f ms  %ld vertices shaded, %ld of them for the position alone\n",
+           1e3 * s->seconds_vertex, s->vertices_shaded, s->vertices_position_only);
     printf("  clip     %9.3f ms  %ld triangles in, %ld non-finite discarded, %ld clipped into %ld"
            " pieces\n",
            1e3 * s->seconds_clip, s->triangles_in, s->triangles_discarded_nonfinite,

@@ -27,6 +27,7 @@ static void *reserve(void *buf, int *capacity, int needed, size_t size)
 void lum_draw_scratch_free(lum_draw_scratch *s)
 {
     free(s->shaded);
+    free(s->provoking);
     free(s->pending);
     free(s->clip_pool);
     free(s->tile_first);
@@ -294,6 +295,7 @@ static void setup_pending(tiled_draw *d, const lum_clip_vertex *a, const lum_cli
 
 typedef struct {
     const lum_draw_call *call;
+    const uint8_t *full; /* the vertices to run the vertex shader on, or NULL for all */
     lum_clip_vertex *shaded;
 } vertex_job;
 
@@ -304,7 +306,8 @@ static void shade_vertices_job(void *ctx, int thread)
     int threads = lum_thread_pool_size(j->call->pool);
     long n = j->call->vertex_count;
     int lo = (int)(n * thread / threads), hi = (int)(n * (thread + 1) / threads);
-    lum_shade_vertices(&j->call->program, j->call->vertices + lo, hi - lo, j->shaded + lo);
+    lum_shade_vertices(&j->call->program, j->call->vertices + lo, hi - lo,
+                       j->full ? j->full + lo : NULL, j->shaded + lo);
 }
 
 /* The threaded draw's buffers in the scratch, false if they cannot be had. */
@@ -372,6 +375,46 @@ static bool draw_tiled(lum_framebuffer *fb, const lum_draw_call *call,
     return ok;
 }
 
+/* Whether fragments read only the provoking vertices' varyings (every varying FLAT) and the
+ * program gives a position alone: then only those vertices need the vertex shader. */
+static bool reads_provoking_only(const lum_program *p)
+{
+    if (!p->position)
+        return false;
+    for (int k = 0; k < p->varying_count; k++)
+        if (p->interp[k] != LUM_INTERP_FLAT)
+            return false;
+    return true;
+}
+
+/* The vertices the vertex shader must run on, decided once per draw: the triangles'
+ * provoking vertices for a flat program (a third of a face-normal mesh's), else NULL (all).
+ * False if the flags' memory cannot be had. */
+static bool fully_shaded_vertices(const lum_draw_call *call, lum_draw_scratch *scratch,
+                                  const uint8_t **full)
+{
+    *full = NULL;
+    if (!reads_provoking_only(&call->program))
+        return true;
+    scratch->provoking = reserve(scratch->provoking, &scratch->provoking_capacity,
+                                 call->vertex_count, sizeof *scratch->provoking);
+    if (!scratch->provoking)
+        return false;
+    lum_mark_provoking_vertices(call->indices, call->triangle_count, call->vertex_count,
+                                scratch->provoking);
+    *full = scratch->provoking;
+    return true;
+}
+
+/* How many of the flagged vertices the vertex shader ran on. */
+static long count_flagged(const uint8_t *full, int count)
+{
+    long n = 0;
+    for (int i = 0; i < count; i++)
+        n += full[i];
+    return n;
+}
+
 static bool draw_in(lum_framebuffer *fb, const lum_draw_call *call, lum_draw_scratch *scratch,
                     lum_stats *stats, lum_error *err)
 {
@@ -381,10 +424,16 @@ static bool draw_in(lum_framebuffer *fb, const lum_draw_call *call, lum_draw_scr
     if (!shaded)
         return lum_fail_oom(err, NULL);
     double t0 = now(call->measure_time);
-    vertex_job vj = {call, shaded};
+    const uint8_t *full;
+    if (!fully_shaded_vertices(call, scratch, &full))
+        return lum_fail_oom(err, NULL);
+    vertex_job vj = {call, full, shaded};
     lum_thread_pool_run(call->pool, shade_vertices_job, &vj);
     stats->seconds_vertex += now(call->measure_time) - t0;
     stats->vertices_shaded += call->vertex_count;
+    if (full)
+        stats->vertices_position_only +=
+            call->vertex_count - count_flagged(full, call->vertex_count);
 
     bool ok = true;
     if (lum_thread_pool_size(call->pool) > 1 && !call->hooks)

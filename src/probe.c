@@ -24,6 +24,7 @@ typedef struct {
     float lambda[3], mu[3];
     bool clipped;
     float piece_varyings[3][LUM_MAX_VARYINGS]; /* the varyings at the window vertices */
+    float provoking[LUM_MAX_VARYINGS];         /* where the FLAT varyings come from */
     int varying_count;
     float varyings[LUM_MAX_VARYINGS];
     lum_vertex_in corners[3]; /* the triangle's vertices before clipping, model space */
@@ -61,6 +62,7 @@ static void on_block(void *ctx, const lum_setup_triangle *t, const lum_program *
     p->clipped = t->clipped;
     for (int k = 0; k < 3; k++)
         memcpy(p->piece_varyings[k], t->varyings[k], sizeof p->piece_varyings[k]);
+    memcpy(p->provoking, t->provoking, sizeof p->provoking);
     p->depth =
         lum_depth_sum(p->lambda[0] * t->z[0], p->lambda[1] * t->z[1], p->lambda[2] * t->z[2]);
     p->varying_count = prog->varying_count;
@@ -216,8 +218,11 @@ static void print_probe(FILE *out, const probe *p, const lum_scene *scene,
         fprintf(out, "the equation at the fragment (position and normal interpolated with mu):\n");
         color = print_equation(out, "  ", u, &m, pos, n);
     } else {
+        /* Flat shading lights the provoking (last) vertex alone (draw.c): only its equation
+         * is shown, and only its colour was computed. */
+        bool flat = mode == LUM_SHADING_FLAT;
         lum_vec3 lit[3];
-        for (int k = 0; k < 3; k++) {
+        for (int k = flat ? 2 : 0; k < 3; k++) {
             const lum_vertex_in *c = &p->corners[k];
             lum_material m = corner_material(u, c);
             fprintf(out, "the equation at the triangle's vertex %d:\n", k);
@@ -228,19 +233,24 @@ static void print_probe(FILE *out, const probe *p, const lum_scene *scene,
             fprintf(out, "  ");
             put3(out, "clamped at the vertex", lit[k]);
         }
-        if (p->clipped)
-            fprintf(out, "the triangle was clipped: the window vertices above belong to a piece "
-                         "whose new vertices carry colours interpolated in clip space from those "
-                         "of the triangle's vertices\n");
-        for (int k = 0; k < 3; k++) {
-            const float *pc = &p->piece_varyings[k][LUM_LIT_VARYING_COLOR];
-            fprintf(out, "  colour at window vertex %d = (%.6f, %.6f, %.6f)\n", k, pc[0], pc[1],
-                    pc[2]);
-        }
-        if (mode == LUM_SHADING_FLAT)
-            fprintf(out, "flat: the provoking (last) vertex's colour fills the triangle\n");
-        else
+        if (flat) {
+            const float *pc = &p->provoking[LUM_LIT_VARYING_COLOR];
+            fprintf(out,
+                    "flat: the provoking (last) vertex's colour (%.6f, %.6f, %.6f) fills the "
+                    "triangle%s\n",
+                    pc[0], pc[1], pc[2], p->clipped ? " and every piece clipping made of it" : "");
+        } else {
+            if (p->clipped)
+                fprintf(out, "the triangle was clipped: the window vertices above belong to a "
+                             "piece whose new vertices carry colours interpolated in clip space "
+                             "from those of the triangle's vertices\n");
+            for (int k = 0; k < 3; k++) {
+                const float *pc = &p->piece_varyings[k][LUM_LIT_VARYING_COLOR];
+                fprintf(out, "  colour at window vertex %d = (%.6f, %.6f, %.6f)\n", k, pc[0], pc[1],
+                        pc[2]);
+            }
             fprintf(out, "gouraud: the window vertices' colours interpolated with mu\n");
+        }
         const float *c = &p->varyings[LUM_LIT_VARYING_COLOR];
         color = (lum_vec3){c[0], c[1], c[2]};
         fprintf(out, "  ");

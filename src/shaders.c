@@ -242,10 +242,18 @@ static void phong_output_fs(const void *uniforms, const lum_fragment_batch *b, l
     }
 }
 
+/* The position every built-in vertex shader returns, without its varyings. */
+static lum_vec4 lit_position(const void *uniforms, const lum_vertex_in *in)
+{
+    const lum_lighting_uniforms *u = uniforms;
+    return clip_position(&u->transform, in->position);
+}
+
 lum_program lum_program_lit(lum_shading shading, const lum_lighting_uniforms *uniforms)
 {
     lum_program p = {0};
     p.uniforms = uniforms;
+    p.position = lit_position;
     if (shading == LUM_SHADING_PHONG) {
         p.vertex = phong_vs;
         /* The batch path needs one material for the whole draw (no colour material). */

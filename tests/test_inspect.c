@@ -278,6 +278,25 @@ static void test_probe_reports_one_pixel(void **state)
         if (!strstr(text, expect_clipped[k]))
             fail_msg("probe output lacks '%s':\n%s", expect_clipped[k], text);
     free(text);
+
+    /* The same floor flat: only the provoking vertex is lit (draw.c), and the probe shows
+     * its colour, which fills every piece of the clipped triangle. */
+    scene.options.shading = LUM_SHADING_FLAT;
+    out = open_memstream(&text, &size);
+    assert_non_null(out);
+    assert_true(lum_probe_pixel(&scene, 32, 60, out, &err));
+    fclose(out);
+    const char *expect_flat[] = {
+        "the equation at the triangle's vertex 2",
+        "flat: the provoking (last) vertex's colour (0.840000, 0.840000, 0.840000) fills the "
+        "triangle and every piece clipping made of it",
+        "the image holds (214, 214, 214)",
+    };
+    for (size_t k = 0; k < sizeof expect_flat / sizeof expect_flat[0]; k++)
+        if (!strstr(text, expect_flat[k]))
+            fail_msg("probe output lacks '%s':\n%s", expect_flat[k], text);
+    assert_null(strstr(text, "the equation at the triangle's vertex 0"));
+    free(text);
     assert_int_equal(err.status, LUM_EXIT_BAD_INPUT);
     lum_scene_free(&scene);
 }

@@ -79,6 +79,7 @@ void lum_framebuffer_store(lum_framebuffer *fb, int x, int y, lum_vec4 color);
 /* What each stage did during one draw (or a whole frame, summed). */
 typedef struct {
     long vertices_shaded;
+    long vertices_position_only; /* of those, given only their clip position (flat shading) */
     long triangles_in;
     long triangles_discarded_nonfinite; /* NaN or infinite clip coordinates */
     long triangles_outside;             /* trivially outside one clip plane */
@@ -95,9 +96,16 @@ typedef struct {
 
 /* ---- vertex stage output, clip stage in/out: lum_clip_vertex (shader.h) ---- */
 
-/* Run the vertex shader on each of `count` vertices (vertex.c). */
+/* Run the vertex shader on each of `count` vertices (vertex.c); with `full` (one flag a
+ * vertex, or NULL for all) only on the flagged ones, and the program's position function on
+ * the others, whose varyings are set to 0 (clipping interpolates them; nothing shows them). */
 void lum_shade_vertices(const lum_program *p, const lum_vertex_in *in, int count,
-                        lum_clip_vertex *out);
+                        const uint8_t *full, lum_clip_vertex *out);
+
+/* provoking[v] = 1 if vertex v is the last (provoking) vertex of one of the triangles, else 0,
+ * for the vertex_count vertices; indices out of range are skipped, as the draw skips them. */
+void lum_mark_provoking_vertices(const uint32_t *indices, int triangle_count, int vertex_count,
+                                 uint8_t *provoking);
 
 /* Enough for a triangle clipped by every plane clip.c uses (3 + one per plane). */
 #define LUM_CLIP_MAX_VERTICES 12
@@ -247,6 +255,8 @@ typedef struct lum_thread_pool lum_thread_pool;
 typedef struct {
     lum_clip_vertex *shaded; /* the vertex stage's output, one per vertex */
     int shaded_capacity;
+    uint8_t *provoking; /* per vertex: a triangle's provoking vertex (flat programs only) */
+    int provoking_capacity;
     /* the threaded draw's buffers (draw.c): set-up triangles, clip pieces' vertices, and
      * the lists of triangles per screen tile */
     lum_setup_triangle *pending;

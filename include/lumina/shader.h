@@ -83,6 +83,9 @@ typedef struct {
 typedef void (*lum_vertex_batch_fn)(const void *uniforms, const lum_vertex_in *in, int count,
                                     lum_clip_vertex *out);
 
+/* Optional: the vertex shader's clip-space position alone, bit for bit, without its varyings. */
+typedef lum_vec4 (*lum_vertex_position_fn)(const void *uniforms, const lum_vertex_in *in);
+
 typedef struct {
     lum_vertex_shader_fn vertex;
     lum_fragment_shader_fn fragment;
@@ -90,6 +93,10 @@ typedef struct {
     int varying_count; /* 0..LUM_MAX_VARYINGS */
     lum_interp interp[LUM_MAX_VARYINGS];
     lum_vertex_batch_fn vertex_batch; /* NULL: the vertex shader once per vertex */
+    /* With every varying FLAT, fragments read the varyings of each triangle's provoking
+     * vertex only: given this, the draw runs the vertex shader on those and this on the
+     * others. NULL: the vertex shader on every vertex. */
+    lum_vertex_position_fn position;
 } lum_program;
 
 /* ---- the built-in programs (shaders.c) ---- */
