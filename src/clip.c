@@ -38,7 +38,7 @@ lum_clip_planes lum_clip_planes_for_viewport(int width, int height, bool finite_
 /* In double: with coordinates of 1e12 and more a float distance (and the intersection
  * below) would round a new vertex past a plane already clipped against, out of the guard
  * band that keeps the edge functions within 64 bits. */
-static double plane_distance(int plane, const lum_clip_planes *cp, lum_vec4 v)
+static inline double plane_distance(int plane, const lum_clip_planes *cp, lum_vec4 v)
 {
     double x = v.x, y = v.y, z = v.z, w = v.w;
     switch (plane) {
@@ -121,27 +121,39 @@ static int clip_polygon_to_plane(int plane, const lum_clip_planes *cp, const lum
     return m;
 }
 
-/* FLAT varyings are interpolated like the others; setup reads them from the provoking vertex. */
+/* Bit `plane` if v is outside that plane (a NaN distance counts as outside), else 0. */
+static inline unsigned outside_bit(int plane, const lum_clip_planes *cp, lum_vec4 v)
+{
+    return plane_enabled(plane, cp) && !(plane_distance(plane, cp, v) >= 0.0) ? 1u << plane : 0u;
+}
+
+/* The planes v is outside, as bits. Written out plane by plane rather than as a loop, so
+ * that each plane_distance is inlined with its plane known and its switch folds away: this
+ * runs for every vertex of every triangle, nearly all of them inside. */
+static unsigned outcode(const lum_clip_planes *cp, lum_vec4 v)
+{
+    return outside_bit(PLANE_NEAR, cp, v) | outside_bit(PLANE_FAR, cp, v) |
+           outside_bit(PLANE_W, cp, v) | outside_bit(PLANE_POS_X, cp, v) |
+           outside_bit(PLANE_NEG_X, cp, v) | outside_bit(PLANE_POS_Y, cp, v) |
+           outside_bit(PLANE_NEG_Y, cp, v);
+}
+
+/* FLAT varyings are interpolated like the others; setup reads them from the provoking vertex.
+ * A triangle inside every plane (nearly all of them) is not copied: the caller draws `in`. */
 int lum_clip_triangle(const lum_clip_vertex *const in[3], const lum_clip_planes *planes,
                       int varying_count, lum_clip_vertex out[LUM_CLIP_MAX_VERTICES], bool *clipped)
 {
     unsigned outside_all = ~0u, outside_any = 0u;
     for (int v = 0; v < 3; v++) {
-        unsigned code = 0;
-        for (int p = 0; p < PLANE_COUNT; p++)
-            if (plane_enabled(p, planes) && !(plane_distance(p, planes, in[v]->position) >= 0.0))
-                code |= 1u << p;
+        unsigned code = outcode(planes, in[v]->position);
         outside_all &= code;
         outside_any |= code;
     }
     *clipped = outside_any != 0;
     if (outside_all)
         return 0;
-    if (!outside_any) {
-        for (int v = 0; v < 3; v++)
-            out[v] = *in[v];
+    if (!outside_any)
         return 3;
-    }
     lum_clip_vertex buf[2][LUM_CLIP_MAX_VERTICES];
     int n = 3;
     for (int v = 0; v < 3; v++)

@@ -113,7 +113,8 @@ static bool triangle_vertices(const lum_draw_call *call, const lum_clip_vertex *
 }
 
 /* Triangle i clipped into poly: its vertex count, 0 when nothing is left (counted in the
- * stats either way); v gets the triangle's shaded vertices. */
+ * stats either way); v gets the triangle's shaded vertices, and poly is written only when
+ * *clipped (else the polygon is v itself). */
 static int clip_triangle_at(const lum_draw_call *call, const lum_clip_planes *planes,
                             const lum_clip_vertex *shaded, int i, const lum_clip_vertex *v[3],
                             lum_clip_vertex poly[LUM_CLIP_MAX_VERTICES], bool *clipped,

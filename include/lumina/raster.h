@@ -120,7 +120,9 @@ lum_clip_planes lum_clip_planes_for_viewport(int width, int height, bool finite_
 
 /* Clip the triangle against z <= w (near), z >= 0 (far, if enabled), the guard band and
  * w > 0. Writes the convex polygon (in the triangle's winding) to out and returns its vertex
- * count, 0 if nothing is left; *clipped tells whether any plane cut the triangle. Vertices
+ * count, 0 if nothing is left; *clipped tells whether any plane cut the triangle. When none
+ * did (nearly every triangle), out is not written and 3 is returned: the polygon is `in`
+ * itself, which the caller draws without a copy. Vertices
  * inside all planes are copied bit-exactly; a new vertex on edge AB is computed from one
  * fixed endpoint of the edge (the inside one; for the w > 0 plane the outside one, which
  * lies near w = 0), so clipping AB and BA gives identical bits (no cracks between
