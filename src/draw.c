@@ -389,31 +389,23 @@ static bool reads_provoking_only(const lum_program *p)
 }
 
 /* The vertices the vertex shader must run on, decided once per draw: the triangles'
- * provoking vertices for a flat program (a third of a face-normal mesh's), else NULL (all).
- * False if the flags' memory cannot be had. */
+ * provoking vertices for a flat program (a third of a face-normal mesh's), else NULL (all);
+ * *marked counts them. False if the flags' memory cannot be had. */
 static bool fully_shaded_vertices(const lum_draw_call *call, lum_draw_scratch *scratch,
-                                  const uint8_t **full)
+                                  const uint8_t **full, int *marked)
 {
     *full = NULL;
+    *marked = call->vertex_count;
     if (!reads_provoking_only(&call->program))
         return true;
     scratch->provoking = reserve(scratch->provoking, &scratch->provoking_capacity,
                                  call->vertex_count, sizeof *scratch->provoking);
     if (!scratch->provoking)
         return false;
-    lum_mark_provoking_vertices(call->indices, call->triangle_count, call->vertex_count,
-                                scratch->provoking);
+    *marked = lum_mark_provoking_vertices(call->indices, call->triangle_count, call->vertex_count,
+                                          scratch->provoking);
     *full = scratch->provoking;
     return true;
-}
-
-/* How many of the flagged vertices the vertex shader ran on. */
-static long count_flagged(const uint8_t *full, int count)
-{
-    long n = 0;
-    for (int i = 0; i < count; i++)
-        n += full[i];
-    return n;
 }
 
 static bool draw_in(lum_framebuffer *fb, const lum_draw_call *call, lum_draw_scratch *scratch,
@@ -426,15 +418,14 @@ static bool draw_in(lum_framebuffer *fb, const lum_draw_call *call, lum_draw_scr
         return lum_fail_oom(err, NULL);
     double t0 = now(call->measure_time);
     const uint8_t *full;
-    if (!fully_shaded_vertices(call, scratch, &full))
+    int marked;
+    if (!fully_shaded_vertices(call, scratch, &full, &marked))
         return lum_fail_oom(err, NULL);
     vertex_job vj = {call, full, shaded};
     lum_thread_pool_run(call->pool, shade_vertices_job, &vj);
     stats->seconds_vertex += now(call->measure_time) - t0;
     stats->vertices_shaded += call->vertex_count;
-    if (full)
-        stats->vertices_position_only +=
-            call->vertex_count - count_flagged(full, call->vertex_count);
+    stats->vertices_position_only += call->vertex_count - marked;
 
     bool ok = true;
     if (lum_thread_pool_size(call->pool) > 1 && !call->hooks)

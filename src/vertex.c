@@ -8,15 +8,19 @@
 /* Vertices gathered from a sparse set for one call of the batch shader. */
 #define GATHER_VERTICES 64
 
-void lum_mark_provoking_vertices(const uint32_t *indices, int triangle_count, int vertex_count,
-                                 uint8_t *provoking)
+int lum_mark_provoking_vertices(const uint32_t *indices, int triangle_count, int vertex_count,
+                                uint8_t *provoking)
 {
     memset(provoking, 0, (size_t)vertex_count);
+    int marked = 0;
     for (int i = 0; i < triangle_count; i++) {
         uint32_t last = indices[3 * i + 2];
-        if (last < (uint32_t)vertex_count)
+        if (last < (uint32_t)vertex_count && !provoking[last]) {
             provoking[last] = 1;
+            marked++;
+        }
     }
+    return marked;
 }
 
 /* Only the program's varying_count varyings are written: nothing downstream reads the other

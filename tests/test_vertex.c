@@ -33,7 +33,7 @@ static void test_provoking_vertices_are_each_triangles_last(void **state)
     const uint32_t indices[] = {0, 1, 2, 2, 3, 1, 4, 0, 9};
     uint8_t flags[6];
     memset(flags, 7, sizeof flags);
-    lum_mark_provoking_vertices(indices, 3, 6, flags);
+    assert_int_equal(lum_mark_provoking_vertices(indices, 3, 6, flags), 2);
     const uint8_t expected[6] = {0, 1, 1, 0, 0, 0};
     assert_memory_equal(flags, expected, sizeof expected);
 }

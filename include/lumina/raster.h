@@ -103,9 +103,10 @@ void lum_shade_vertices(const lum_program *p, const lum_vertex_in *in, int count
                         const uint8_t *full, lum_clip_vertex *out);
 
 /* provoking[v] = 1 if vertex v is the last (provoking) vertex of one of the triangles, else 0,
- * for the vertex_count vertices; indices out of range are skipped, as the draw skips them. */
-void lum_mark_provoking_vertices(const uint32_t *indices, int triangle_count, int vertex_count,
-                                 uint8_t *provoking);
+ * for the vertex_count vertices; indices out of range are skipped, as the draw skips them.
+ * Returns how many are marked. */
+int lum_mark_provoking_vertices(const uint32_t *indices, int triangle_count, int vertex_count,
+                                uint8_t *provoking);
 
 /* Enough for a triangle clipped by every plane clip.c uses (3 + one per plane). */
 #define LUM_CLIP_MAX_VERTICES 12
