@@ -600,6 +600,14 @@ static bool cam_perspective(parser *p, const statement *s)
                        show(&s->v[0]).s);
     if (!(near > 0.0f))
         return fail_at(p, s->v[1].column, "near must be greater than 0, got %s", show(&s->v[1]).s);
+    /* The reversed-Z depth is near / distance: from near = 1e-20 it stays a normal float (at
+     * least FLT_MIN, 2^-126) out to 8e17 units; much below, every depth collapses to the
+     * smallest stored value and the depth test can no longer order anything. */
+    if (!(near >= LUM_NEAR_MIN))
+        return fail_at(p, s->v[1].column,
+                       "near must be at least %g (a smaller near plane leaves no depth precision), "
+                       "got %s",
+                       (double)LUM_NEAR_MIN, show(&s->v[1]).s);
     if (!(far > near))
         return fail_at(p, s->v[2].column, "far (%s) must be greater than near (%s)",
                        show(&s->v[2]).s, show(&s->v[1]).s);

@@ -18,12 +18,16 @@
 
 typedef enum { LUM_PROJECTION_PERSPECTIVE, LUM_PROJECTION_ORTHOGRAPHIC } lum_projection;
 
+/* The smallest near plane of a perspective camera: the reversed-Z depth near / distance stays
+ * a normal float out to 8e17 units (scene.c). */
+#define LUM_NEAR_MIN 1e-20f
+
 typedef struct {
     lum_vec3 eye, target, up; /* gluLookAt */
     lum_projection projection;
     float fovy_deg;                 /* perspective: vertical field of view, (0, 180) */
     float left, right, bottom, top; /* orthographic: glOrtho's view volume */
-    float near, far;                /* 0 < near < far; far = INFINITY allowed for perspective */
+    float near, far; /* near < far; perspective: LUM_NEAR_MIN <= near, far = INFINITY allowed */
 } lum_camera;
 
 typedef enum { LUM_SPACE_WORLD, LUM_SPACE_EYE } lum_space;
