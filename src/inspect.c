@@ -103,18 +103,42 @@ static lum_vec4 triangle_color(uint32_t id)
                       1};
 }
 
-/* Draw the recorded edges over fb where they are not hidden: a point of an edge at screen
- * depth z (linear along the edge, as depth is linear in screen space) shows if it is no
- * further than the surface stored there, give or take a tolerance t relative to the depth:
- * with reversed-Z's z = near / distance under an infinite far plane, z >= z_s (1 - t)
- * means distance <= distance_s / (1 - t), about t of the distance behind the surface at any
- * distance. (The edge is sampled off the pixel centres, where the surface's depth differs
- * by up to half a pixel of its slope, hence the tolerance.) The edge pixels are marked
- * first and coloured after, dark over bright pixels and light over dark ones, so an edge
- * shared by two triangles is not drawn twice. */
-static bool draw_wireframe(lum_framebuffer *fb, const observer *o)
+/* The eye distance d of window depth z under the (reversed-Z, math.h) projection m:
+ *   perspective, w_c = d:  z = m14 / d - m10  ->  d = m14 / (z + m10)
+ *     (infinite far: m10 = 0, d = near / z; z = 0 gives d = inf, or far)
+ *   orthographic, w_c = 1: z = m14 - m10 d     ->  d = (m14 - z) / m10 */
+static double eye_distance(const lum_mat4 *m, double z)
 {
-    const float tolerance = 4e-3f;
+    if (m->m[11] != 0.0f)
+        return m->m[14] / (z + m->m[10]);
+    return (m->m[14] - z) / m->m[10];
+}
+
+/* The height of a pixel in eye-space units at eye distance d: the view's height there over
+ * the image's rows; m5 = cot(fovy / 2) for a perspective (height 2 d / m5), 2 / (top -
+ * bottom) for an orthographic projection (height 2 / m5 at any distance). */
+static double pixel_size(const lum_mat4 *m, int height, double d)
+{
+    double view_height = 2.0 / m->m[5];
+    return (m->m[11] != 0.0f ? d : 1.0) * view_height / height;
+}
+
+/* How far behind the surface, in pixels of its footprint, an edge point may lie and still
+ * show: the edge is sampled off the pixel centres, where the surface's depth differs from
+ * the edge's by up to about half a pixel times the surface's slope. */
+#define WIREFRAME_TOLERANCE_PIXELS 2.0
+
+/* Draw the recorded edges over fb where they are not hidden: a point of an edge at screen
+ * depth z (linear along the edge, as depth is linear in screen space) shows if its eye
+ * distance is no more than the surface's there plus WIREFRAME_TOLERANCE_PIXELS of the
+ * surface's pixel footprint. In eye distance, not in depth, so that the tolerance means the
+ * same with every projection: near and far, perspective and orthographic (a tolerance in
+ * the depth itself either vanishes towards a finite far plane or, in the old standard
+ * depth, grew as distance^2 / near). The edge pixels are marked first and coloured after,
+ * dark over bright pixels and light over dark ones, so an edge shared by two triangles is
+ * not drawn twice. */
+static bool draw_wireframe(lum_framebuffer *fb, const observer *o, const lum_mat4 *projection)
+{
     uint8_t *mark = calloc((size_t)fb->width * fb->height, 1);
     if (!mark)
         return false;
@@ -130,7 +154,9 @@ static bool draw_wireframe(lum_framebuffer *fb, const observer *o)
                 continue;
             float z = (float)(e[2] + t * (e[5] - e[2]));
             size_t i = (size_t)y * fb->width + x;
-            if (z >= fb->depth[i] * (1.0f - tolerance))
+            double surface = eye_distance(projection, fb->depth[i]);
+            double slack = WIREFRAME_TOLERANCE_PIXELS * pixel_size(projection, fb->height, surface);
+            if (eye_distance(projection, z) <= surface + slack)
                 mark[i] = 1;
         }
     }
@@ -218,7 +244,8 @@ bool lum_aov_render(const lum_scene *scene, lum_aov aov, int light, uint8_t **rg
             if (o.visible[i])
                 lum_framebuffer_store(&fb, (int)(i % fb.width), (int)(i / fb.width),
                                       triangle_color(o.visible[i] - 1));
-        if (aov == LUM_AOV_WIREFRAME && !draw_wireframe(&fb, &o))
+        lum_mat4 projection = lum_scene_projection_matrix(scene);
+        if (aov == LUM_AOV_WIREFRAME && !draw_wireframe(&fb, &o, &projection))
             ok = lum_fail_oom(err, NULL);
         if (ok && aov == LUM_AOV_OVERDRAW && info)
             print_overdraw_scale(info, &o);

@@ -160,40 +160,103 @@ static void test_depth_and_triangle_aovs(void **state)
 /* The stage counters of a known frame: a plane of 2 triangles filling a 16x16 view and a
  * sphere wholly behind the camera: 4 + 545 vertices shaded, 2 + 1024 triangles in, 1024
  * outside, 2 rasterized, 256 fragments covered and shaded (exact). */
-/* The wireframe hides the edges behind a surface at any distance: a sphere 50 units away
- * (near plane 0.1) drawn without culling shows the same edges as with its back faces culled,
- * but for a thin ring at the silhouette where back edges lie within the tolerance (0.4 % of
- * the distance: 0.2 units) behind the front surface. (A tolerance of 1e-3 in depth, as
- * lumina had before reversed-Z, is 25 units there: every back edge showed through.) */
-static void test_wireframe_hides_back_edges_far_away(void **state)
+/* The wireframe of a 96 x 96 view of `object` with the camera block `camera` and `cull`:
+ * marks[i] = 1 where the wireframe image differs from the plain one (an edge is drawn
+ * there), covered[i] = 1 where the plain image has geometry (depth above the cleared 0). */
+enum { WIRE_SIZE = 96 };
+
+static void wireframe_marks(const char *camera, const char *cull, const char *object,
+                            uint8_t marks[WIRE_SIZE * WIRE_SIZE],
+                            uint8_t covered[WIRE_SIZE * WIRE_SIZE])
+{
+    char text[1024];
+    snprintf(text, sizeof text,
+             "size %d %d\nbackground 0.5 0.5 0.5\ncull %s\ncamera {\n%s}\n"
+             "light {\n  position 1 1 3 1\n}\n%s",
+             WIRE_SIZE, WIRE_SIZE, cull, camera, object);
+    lum_scene scene;
+    parse(text, &scene);
+    uint8_t *wire = aov(&scene, LUM_AOV_WIREFRAME);
+    lum_framebuffer fb;
+    lum_error err;
+    assert_true(lum_render_scene(&scene, &fb, NULL, &err));
+    for (int i = 0; i < WIRE_SIZE * WIRE_SIZE; i++) {
+        marks[i] = memcmp(&wire[4 * i], &fb.rgba[4 * i], 3) != 0;
+        covered[i] = fb.depth[i] > 0.0f;
+    }
+    lum_framebuffer_free(&fb);
+    free(wire);
+    lum_scene_free(&scene);
+}
+
+static int count_ones(const uint8_t *a, int n)
+{
+    int c = 0;
+    for (int i = 0; i < n; i++)
+        c += a[i];
+    return c;
+}
+
+/* The wireframe hides the edges behind a surface, and keeps the visible ones, with every
+ * projection: the tolerance is in eye distance, 2 pixels of the surface's footprint.
+ * - Hidden: drawn without culling, a sphere 50 units away (near 0.1) and a cube under an
+ *   orthographic camera with a depth range of 1000 show the same edges as with their back
+ *   faces culled, but for a thin ring at the silhouette where back edges lie within the
+ *   tolerance behind the front surface. (A tolerance of 1e-3 in the standard depth, as
+ *   lumina had before reversed-Z, is 25 units at the sphere: every back edge showed; 1e-3 of
+ *   the orthographic range is 1 unit, half the cube.)
+ * - Kept: a far plane cutting a sphere just behind its front cap (perspective and
+ *   orthographic) leaves the cap's edges as they are with a far plane out of the way. (A
+ *   tolerance relative to the depth itself, which falls to 0 at a finite far plane, broke
+ *   them into dashes there: about 30 % of them lost.) */
+static void test_wireframe_shows_visible_edges_only(void **state)
 {
     (void)state;
-    const char *head = "size 96 96\nbackground 0.5 0.5 0.5\n"
-                       "camera {\n  eye 0 0 50\n  perspective 2.6 0.1 100\n}\n";
-    const char *sphere = "object sphere {\n  parallels 12\n  meridians 24\n}\n";
-    char text[512];
-    lum_scene scene;
-    snprintf(text, sizeof text, "%scull back\n%s", head, sphere);
-    parse(text, &scene);
-    uint8_t *front = aov(&scene, LUM_AOV_WIREFRAME);
-    lum_scene_free(&scene);
-    snprintf(text, sizeof text, "%scull none\n%s", head, sphere);
-    parse(text, &scene);
-    uint8_t *all = aov(&scene, LUM_AOV_WIREFRAME);
-    lum_scene_free(&scene);
-    int edge_pixels = 0, differ = 0;
-    for (int i = 0; i < 96 * 96; i++) {
-        /* edges are drawn black over bright pixels and white over dark ones */
-        bool edge = front[4 * i] == 0 || front[4 * i] == 255;
-        edge_pixels += edge && front[4 * i + 1] == front[4 * i] && front[4 * i + 2] == front[4 * i];
-        differ += memcmp(&front[4 * i], &all[4 * i], 3) != 0;
+    static const char *const sphere = "object sphere {\n  parallels 12\n  meridians 24\n}\n";
+    static const char *const cube =
+        "object cube {\n  size 2\n  rotate 20 0 1 0\n  rotate 20 1 0 0\n}\n";
+    static const struct {
+        const char *camera, *object;
+    } hidden[] = {
+        {"  eye 0 0 50\n  perspective 2.6 0.1 100\n", sphere},
+        {"  eye 0 0 4\n  orthographic -2 2 -2 2 0 1000\n", cube},
+    };
+    static const struct {
+        const char *cut, *open;
+    } kept[] = {
+        {"  eye 0 0 4\n  perspective 40 1 3.3\n", "  eye 0 0 4\n  perspective 40 1 100\n"},
+        {"  eye 0 0 4\n  orthographic -1.5 1.5 -1.5 1.5 0 3.3\n",
+         "  eye 0 0 4\n  orthographic -1.5 1.5 -1.5 1.5 0 100\n"},
+    };
+    const int n = WIRE_SIZE * WIRE_SIZE;
+    uint8_t a[WIRE_SIZE * WIRE_SIZE], b[WIRE_SIZE * WIRE_SIZE], cov[WIRE_SIZE * WIRE_SIZE];
+    for (size_t k = 0; k < sizeof hidden / sizeof hidden[0]; k++) {
+        wireframe_marks(hidden[k].camera, "back", hidden[k].object, a, cov);
+        wireframe_marks(hidden[k].camera, "none", hidden[k].object, b, cov);
+        int edges = count_ones(a, n), differ = 0;
+        for (int i = 0; i < n; i++)
+            differ += a[i] != b[i];
+        print_message("wireframe, hidden %zu: %d edge pixels with back faces culled, %d differ "
+                      "without\n",
+                      k, edges, differ);
+        assert_true(edges > 300);
+        assert_true(differ * 50 < edges);
     }
-    print_message("wireframe: %d edge pixels with back faces culled, %d differ without\n",
-                  edge_pixels, differ);
-    assert_true(edge_pixels > 500);
-    assert_true(differ * 50 < edge_pixels);
-    free(front);
-    free(all);
+    for (size_t k = 0; k < sizeof kept / sizeof kept[0]; k++) {
+        uint8_t cut_cov[WIRE_SIZE * WIRE_SIZE];
+        wireframe_marks(kept[k].cut, "none", sphere, a, cut_cov);
+        wireframe_marks(kept[k].open, "none", sphere, b, cov);
+        int open_edges = 0, lost = 0;
+        for (int i = 0; i < n; i++)
+            if (cut_cov[i]) {
+                open_edges += b[i];
+                lost += b[i] && !a[i];
+            }
+        print_message("wireframe, kept %zu: %d edge pixels on the cap, %d lost to the far plane\n",
+                      k, open_edges, lost);
+        assert_true(open_edges > 100);
+        assert_true(lost * 50 < open_edges);
+    }
 }
 
 static void test_stats_count_each_stage(void **state)
@@ -308,7 +371,7 @@ int main(void)
         cmocka_unit_test(test_term_aovs_add_up_to_the_image),
         cmocka_unit_test(test_overdraw_counts_a_known_overlap),
         cmocka_unit_test(test_depth_and_triangle_aovs),
-        cmocka_unit_test(test_wireframe_hides_back_edges_far_away),
+        cmocka_unit_test(test_wireframe_shows_visible_edges_only),
         cmocka_unit_test(test_stats_count_each_stage),
         cmocka_unit_test(test_probe_reports_one_pixel),
     };
