@@ -19,6 +19,7 @@
 #include <string.h>
 
 #include "lumina/render.h"
+#include "support/cli_run.h"
 
 #define STEP (1.0 / 255.0) /* one 8-bit step */
 
@@ -360,25 +361,26 @@ static void test_color_material_from_obj_vertex_colors(void **state)
 static void test_obj_materials_render(void **state)
 {
     (void)state;
-    FILE *f = fopen("/tmp/lumina-test-materials.mtl", "w");
-    assert_non_null(f);
-    fputs("newmtl half\nKa 0 0 0\nKd 0.5 0.5 0.5\n", f);
-    fclose(f);
-    f = fopen("/tmp/lumina-test-materials.obj", "w");
-    assert_non_null(f);
-    fputs("mtllib lumina-test-materials.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
-          "f 1 2 3\nusemtl half\nf 1 3 4\n",
-          f);
-    fclose(f);
+    char dir[256], path[320];
+    assert_true(cli_make_dir(dir, sizeof dir, "materials")); /* its own folder: runs in
+                                                               parallel do not collide */
+    static const char mtl[] = "newmtl half\nKa 0 0 0\nKd 0.5 0.5 0.5\n";
+    static const char obj[] = "mtllib materials.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+                              "f 1 2 3\nusemtl half\nf 1 3 4\n";
+    snprintf(path, sizeof path, "%s/materials.mtl", dir);
+    assert_true(cli_write_file(path, mtl, sizeof mtl - 1));
+    snprintf(path, sizeof path, "%s/materials.obj", dir);
+    assert_true(cli_write_file(path, obj, sizeof obj - 1));
     const char *text = "size 64 64\nshading flat\n"
                        "camera {\n  eye 0.5 0.5 2\n  target 0.5 0.5 0\n"
                        "  orthographic -0.5 0.5 -0.5 0.5 0.5 5\n}\n"
                        "light_model {\n  ambient 0\n}\n"
                        "light {\n  position 0 0 1 0\n}\n"
-                       "object obj {\n  file lumina-test-materials.obj\n}\n";
+                       "object obj {\n  file materials.obj\n}\n";
     lum_scene scene;
     lum_error err = {0};
-    if (!lum_scene_parse(text, "/tmp/materials.scene", &scene, &err))
+    snprintf(path, sizeof path, "%s/materials.scene", dir); /* the OBJ is found beside it */
+    if (!lum_scene_parse(text, path, &scene, &err))
         fail_msg("%s", err.message);
     lum_framebuffer fb;
     if (!lum_render_scene(&scene, &fb, NULL, &err))
@@ -387,8 +389,7 @@ static void test_obj_materials_render(void **state)
     assert_int_equal(pixel(&fb, 10, 20)[0], 128); /* upper left */
     lum_framebuffer_free(&fb);
     lum_scene_free(&scene);
-    remove("/tmp/lumina-test-materials.mtl");
-    remove("/tmp/lumina-test-materials.obj");
+    assert_true(cli_remove_dir(dir));
 }
 
 /* The threaded draw bins triangles to 64x64 tiles and rasterizes the tiles in parallel;
