@@ -284,6 +284,27 @@ static void test_stats_count_each_stage(void **state)
     lum_scene_free(&scene);
 }
 
+/* What the probe prints for pixel (x, y), as a malloc'd string. */
+static char *probe_text(const lum_scene *scene, int x, int y)
+{
+    char *text = NULL;
+    size_t size = 0;
+    FILE *out = open_memstream(&text, &size);
+    assert_non_null(out);
+    lum_error err;
+    assert_true(lum_probe_pixel(scene, x, y, out, &err));
+    fclose(out);
+    return text;
+}
+
+/* Every one of the n lines appears in the probe's text. */
+static void expect_lines(const char *text, const char *const *lines, size_t n)
+{
+    for (size_t k = 0; k < n; k++)
+        if (!strstr(text, lines[k]))
+            fail_msg("probe output lacks '%s':\n%s", lines[k], text);
+}
+
 /* The probe of the centre pixel of a face-on plane under a directional light along its
  * normal: N.L = 1, the terms 0.04 ambient and 0.8 diffuse, sum 0.84, quantized to 214, and
  * the image holds the same value. */
@@ -296,13 +317,7 @@ static void test_probe_reports_one_pixel(void **state)
           "light {\n  position 0 0 1 0\n}\n"
           "object plane {\n  size 4\n}\n",
           &scene);
-    char *text = NULL;
-    size_t size = 0;
-    FILE *out = open_memstream(&text, &size);
-    assert_non_null(out);
-    lum_error err;
-    assert_true(lum_probe_pixel(&scene, 16, 16, out, &err));
-    fclose(out);
+    char *text = probe_text(&scene, 16, 16);
     const char *expect[] = {
         "probe pixel (16, 16)",
         "covered by object 0",
@@ -312,10 +327,9 @@ static void test_probe_reports_one_pixel(void **state)
         "sum = (0.840000, 0.840000, 0.840000)",
         "quantized round(255 c) = (214, 214, 214); the image holds (214, 214, 214)",
     };
-    for (size_t k = 0; k < sizeof expect / sizeof expect[0]; k++)
-        if (!strstr(text, expect[k]))
-            fail_msg("probe output lacks '%s':\n%s", expect[k], text);
+    expect_lines(text, expect, sizeof expect / sizeof expect[0]);
     free(text);
+    lum_error err;
     assert_false(lum_probe_pixel(&scene, 32, 0, stdout, &err));
     assert_int_equal(err.status, LUM_EXIT_BAD_INPUT);
     lum_scene_free(&scene);
@@ -328,36 +342,26 @@ static void test_probe_reports_one_pixel(void **state)
           "light {\n  position 0 1 0 0\n}\n"
           "object plane {\n  size 20\n  rotate -90 1 0 0\n}\n",
           &scene);
-    out = open_memstream(&text, &size);
-    assert_non_null(out);
-    assert_true(lum_probe_pixel(&scene, 32, 60, out, &err));
-    fclose(out);
+    text = probe_text(&scene, 32, 60);
     const char *expect_clipped[] = {
         "the triangle was clipped",
         "colour at window vertex 2 = (0.840000, 0.840000, 0.840000)",
         "the image holds (214, 214, 214)",
     };
-    for (size_t k = 0; k < sizeof expect_clipped / sizeof expect_clipped[0]; k++)
-        if (!strstr(text, expect_clipped[k]))
-            fail_msg("probe output lacks '%s':\n%s", expect_clipped[k], text);
+    expect_lines(text, expect_clipped, sizeof expect_clipped / sizeof expect_clipped[0]);
     free(text);
 
     /* The same floor flat: only the provoking vertex is lit (draw.c), and the probe shows
      * its colour, which fills every piece of the clipped triangle. */
     scene.options.shading = LUM_SHADING_FLAT;
-    out = open_memstream(&text, &size);
-    assert_non_null(out);
-    assert_true(lum_probe_pixel(&scene, 32, 60, out, &err));
-    fclose(out);
+    text = probe_text(&scene, 32, 60);
     const char *expect_flat[] = {
         "the equation at the triangle's vertex 2",
         "flat: the provoking (last) vertex's colour (0.840000, 0.840000, 0.840000) fills the "
         "triangle and every piece clipping made of it",
         "the image holds (214, 214, 214)",
     };
-    for (size_t k = 0; k < sizeof expect_flat / sizeof expect_flat[0]; k++)
-        if (!strstr(text, expect_flat[k]))
-            fail_msg("probe output lacks '%s':\n%s", expect_flat[k], text);
+    expect_lines(text, expect_flat, sizeof expect_flat / sizeof expect_flat[0]);
     assert_null(strstr(text, "the equation at the triangle's vertex 0"));
     free(text);
     assert_int_equal(err.status, LUM_EXIT_BAD_INPUT);

@@ -213,6 +213,28 @@ static void test_float_path_matches_reference_away_from_edges(void **state)
                   near_edge_disagreements);
 }
 
+/* Draw triangle_count triangles of v (listed in order) into t with the depth test and
+ * writes on and a finite far plane; returns the draw's stats. */
+static lum_stats draw_depth_tested(target *t, const lum_vertex_in *v, int triangle_count)
+{
+    uint32_t idx[6] = {0, 1, 2, 3, 4, 5};
+    assert_true(triangle_count <= 2);
+    lum_draw_call call = {
+        .vertices = v,
+        .vertex_count = 3 * triangle_count,
+        .indices = idx,
+        .triangle_count = triangle_count,
+        .program = counting_program(&t->u, LUM_INTERP_FLAT),
+        .raster = LUM_RASTER_FIXED,
+        .subpixel_bits = 8,
+        .finite_far = true,
+        .depth = {.depth_test = true, .depth_write = true},
+    };
+    lum_stats stats = {0};
+    assert_true(lum_draw(&t->fb, &call, &stats, NULL));
+    return stats;
+}
+
 /* Depth GREATER (reversed-Z): of two overlapping triangles the nearer, the one with the
  * larger depth, wins whatever the drawing order. */
 static void test_depth_test_greater(void **state)
@@ -230,20 +252,7 @@ static void test_depth_test_greater(void **state)
             v[3 * k + 1] = window_vertex(16, 0, zs[tri], 1, ids[tri], 16, 16);
             v[3 * k + 2] = window_vertex(0, 16, zs[tri], 1, ids[tri], 16, 16);
         }
-        uint32_t idx[6] = {0, 1, 2, 3, 4, 5};
-        lum_draw_call call = {
-            .vertices = v,
-            .vertex_count = 6,
-            .indices = idx,
-            .triangle_count = 2,
-            .program = counting_program(&t.u, LUM_INTERP_FLAT),
-            .raster = LUM_RASTER_FIXED,
-            .subpixel_bits = 8,
-            .finite_far = true,
-            .depth = {.depth_test = true, .depth_write = true},
-        };
-        lum_stats stats = {0};
-        assert_true(lum_draw(&t.fb, &call, &stats, NULL));
+        draw_depth_tested(&t, v, 2);
         assert_float_equal(t.u.last_varying[2 * 16 + 2], 1.0f, 0.0f); /* the z = 0.75 one */
         assert_float_equal(t.fb.depth[2 * 16 + 2], 0.75f, 1e-6f);
         target_free(&t);
@@ -264,20 +273,7 @@ static void test_depth_range_ends_are_drawn(void **state)
         lum_vertex_in v[3] = {window_vertex(0, 0, depths[k], 2, 1, 16, 16),
                               window_vertex(16, 0, depths[k], 2, 1, 16, 16),
                               window_vertex(0, 16, depths[k], 2, 1, 16, 16)};
-        uint32_t idx[3] = {0, 1, 2};
-        lum_draw_call call = {
-            .vertices = v,
-            .vertex_count = 3,
-            .indices = idx,
-            .triangle_count = 1,
-            .program = counting_program(&t.u, LUM_INTERP_FLAT),
-            .raster = LUM_RASTER_FIXED,
-            .subpixel_bits = 8,
-            .finite_far = true,
-            .depth = {.depth_test = true, .depth_write = true},
-        };
-        lum_stats stats = {0};
-        assert_true(lum_draw(&t.fb, &call, &stats, NULL));
+        lum_stats stats = draw_depth_tested(&t, v, 1);
         assert_int_equal(t.count[2 * 16 + 2], 1);
         assert_true(t.fb.depth[2 * 16 + 2] == stored[k]);
         /* centres with i + j + 1 < 16: the 16 on the diagonal lie on a right edge, not drawn */
