@@ -34,6 +34,7 @@
 #include "lumina/raster.h"
 #include "lumina/render.h"
 #include "lumina/shader.h"
+#include "support/hard_raster.h"
 
 #define ARRAY_LEN(a) (sizeof(a) / sizeof((a)[0]))
 #define SIZE 64
@@ -243,22 +244,8 @@ static void render_mesh(const small_mesh *mesh, const lit_setup *s, lum_shading 
     lum_vertex_in in[5];
     for (int k = 0; k < mesh->vertex_count; k++)
         in[k] = (lum_vertex_in){mesh->position[k], mesh->normal[k], {1, 1, 1, 1}};
-    lum_draw_call call = {
-        .vertices = in,
-        .vertex_count = mesh->vertex_count,
-        .indices = mesh->index,
-        .triangle_count = mesh->triangle_count,
-        .program = lum_program_lit(shading, &u),
-        .raster = LUM_RASTER_FIXED,
-        .subpixel_bits = 8,
-        .cull = LUM_CULL_NONE,
-        .finite_far = true,
-        .depth = {.depth_test = true, .depth_write = true},
-    };
-    assert_true(lum_framebuffer_init(fb, SIZE, SIZE, NULL));
-    lum_framebuffer_clear(fb, (lum_vec4){0, 0, 0, 1});
-    lum_stats stats = {0};
-    assert_true(lum_draw(fb, &call, &stats, NULL));
+    hard_draw_mesh(fb, SIZE, in, mesh->vertex_count, mesh->index, mesh->triangle_count,
+                   lum_program_lit(shading, &u));
 }
 
 /* The reference colour of pixel (i, j): the triangle holding its centre, its barycentric

@@ -22,6 +22,7 @@
 #include "lumina/mesh.h"
 #include "lumina/raster.h"
 #include "lumina/shader.h"
+#include "support/hard_raster.h"
 
 #define SIZE 96
 
@@ -136,22 +137,8 @@ static void draw_flat(flat_sphere *s, bool position_only, lum_framebuffer *fb, l
     lum_program p = lum_program_lit(LUM_SHADING_FLAT, &s->u);
     if (!position_only)
         p.position = NULL;
-    lum_draw_call call = {
-        .vertices = s->in,
-        .vertex_count = s->mesh.vertex_count,
-        .indices = s->mesh.indices,
-        .triangle_count = s->mesh.triangle_count,
-        .program = p,
-        .raster = LUM_RASTER_FIXED,
-        .subpixel_bits = 8,
-        .cull = LUM_CULL_NONE,
-        .finite_far = true,
-        .depth = {.depth_test = true, .depth_write = true},
-    };
-    assert_true(lum_framebuffer_init(fb, SIZE, SIZE, NULL));
-    lum_framebuffer_clear(fb, (lum_vec4){0, 0, 0, 1});
-    *stats = (lum_stats){0};
-    assert_true(lum_draw(fb, &call, stats, NULL));
+    *stats = hard_draw_mesh(fb, SIZE, s->in, s->mesh.vertex_count, s->mesh.indices,
+                            s->mesh.triangle_count, p);
 }
 
 /* The face-normal sphere drawn flat, cut by the near plane (no culling, so the inside shows

@@ -310,3 +310,25 @@ int hard_compare_with_polygon(const hard_target *t, const double *wx, const doub
         }
     return bad;
 }
+
+lum_stats hard_draw_mesh(lum_framebuffer *fb, int size, const lum_vertex_in *in, int vertex_count,
+                         const uint32_t *indices, int triangle_count, lum_program program)
+{
+    lum_draw_call call = {
+        .vertices = in,
+        .vertex_count = vertex_count,
+        .indices = indices,
+        .triangle_count = triangle_count,
+        .program = program,
+        .raster = LUM_RASTER_FIXED,
+        .subpixel_bits = 8,
+        .cull = LUM_CULL_NONE,
+        .finite_far = true,
+        .depth = {.depth_test = true, .depth_write = true},
+    };
+    assert_true(lum_framebuffer_init(fb, size, size, NULL));
+    lum_framebuffer_clear(fb, (lum_vec4){0, 0, 0, 1});
+    lum_stats stats = {0};
+    assert_true(lum_draw(fb, &call, &stats, NULL));
+    return stats;
+}

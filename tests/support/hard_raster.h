@@ -45,6 +45,12 @@ typedef struct {
 /* The clip position of window point (wx, wy) (pixels, y down) at depth z (z/w) and w. */
 lum_vec4 hard_window_to_clip(double wx, double wy, float z, float w, int width, int height);
 
+/* A size x size framebuffer, initialized and cleared to opaque black, with the indexed
+ * triangles drawn into it by `program`: fixed point with 8 sub-pixel bits, no culling, the
+ * depth test and writes on, a finite far plane. Returns the draw's stats. */
+lum_stats hard_draw_mesh(lum_framebuffer *fb, int size, const lum_vertex_in *in, int vertex_count,
+                         const uint32_t *indices, int triangle_count, lum_program program);
+
 /* Draw triangles (3 vertices each, listed in order) through lum_draw with the counting
  * program. depth: GREATER test (reversed-Z) and write, else neither. Returns the draw's stats. */
 lum_stats hard_draw(hard_target *t, const hard_vertex *v, int triangle_count, lum_raster_mode mode,
